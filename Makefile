@@ -1,0 +1,18 @@
+# The two commands a newcomer needs (see README):
+#   make run    set everything up, then run the main job (the default scene)
+#   make test   set everything up, then run the test suite
+VENV := .venv
+export OMP_NUM_THREADS := 1
+
+.PHONY: setup run test bench
+setup:
+	@bash scripts/setup.sh
+
+run: setup
+	@$(VENV)/bin/shearband run
+
+test: setup
+	@$(VENV)/bin/python -m pytest -q
+
+bench: setup
+	@$(VENV)/bin/python benchmarks/run.py

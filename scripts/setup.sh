@@ -1,0 +1,50 @@
+#!/usr/bin/env bash
+# One-step, idempotent setup: system packages (apt-get, as root), a virtual
+# environment at .venv in the repo root, the package (editable, with test
+# extras) and Dedalus built from source with CC=mpicc.  A second run only
+# checks and returns in a few seconds.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+ROOT=$(pwd)
+VENV="$ROOT/.venv"
+PY=${PYTHON:-python3}
+APT_PKGS="libfftw3-dev libfftw3-mpi-dev libopenmpi-dev openmpi-bin"
+DEDALUS_VERSION="3.0.5"
+
+log() { printf '[setup] %s\n' "$*" >&2; }
+
+missing=""
+for p in $APT_PKGS; do
+    dpkg -s "$p" >/dev/null 2>&1 || missing="$missing $p"
+done
+if [ -n "$missing" ]; then
+    if [ "$(id -u)" != 0 ]; then
+        log "need root to apt-get install:$missing"; exit 1
+    fi
+    log "apt-get install$missing"
+    export DEBIAN_FRONTEND=noninteractive
+    apt-get update -qq
+    apt-get install -y -qq $missing >/dev/null
+fi
+
+if [ ! -x "$VENV/bin/python" ]; then
+    log "creating $VENV"
+    "$PY" -m venv "$VENV"
+fi
+VPY="$VENV/bin/python"
+
+# Reinstall the package only when pyproject.toml changed (stamp = its hash).
+stamp="$VENV/.shearband-stamp"
+want=$(sha256sum pyproject.toml | cut -d' ' -f1)
+if [ ! -f "$stamp" ] || [ "$(cat "$stamp")" != "$want" ] || ! "$VPY" -c "import shearband_spectral" 2>/dev/null; then
+    log "installing shearband-spectral (editable, test extras)"
+    "$VPY" -m pip install -q --upgrade pip
+    "$VPY" -m pip install -q -e ".[test]"
+    echo "$want" > "$stamp"
+fi
+
+if ! OMP_NUM_THREADS=1 "$VPY" -c "import dedalus.public" >/dev/null 2>&1; then
+    log "building dedalus==$DEDALUS_VERSION from source (about 2 minutes)"
+    CC=mpicc "$VPY" -m pip install -q "dedalus==$DEDALUS_VERSION"
+fi
+log "ready: $VENV"

@@ -1,0 +1,23 @@
+"""shearband-spectral: when does a sheared granular flow break into shear bands?
+
+Linear stability of the uniform shear flow of inelastic hard disks closed with
+the Garzó–Dufty–Lutsko constitutive model (Shukla, Biswas & Gupta).
+Dedalus is optional at import time; it is only loaded by the Dedalus solver
+paths.
+"""
+__version__ = "0.1.0"
+
+from .physics import GDL, GDLCoefficients, USF, Effects, EFFECT_NAMES, PairCorrelation, cumulant, starred_quantities
+from .physics.friction import friction_coefficient
+from .operators.reduced import (
+    reduced_matrix, reduced_eigenvalues, dispersion_coefficients, dispersion_parts,
+    asymptotic_eigenvalues, eigenvalues_at_wavenumber, homogeneous_modes,
+)
+from .analysis.onset import onset_density
+
+__all__ = [
+    "GDL", "GDLCoefficients", "USF", "Effects", "EFFECT_NAMES", "PairCorrelation", "cumulant",
+    "starred_quantities", "friction_coefficient", "reduced_matrix", "reduced_eigenvalues",
+    "dispersion_coefficients", "dispersion_parts", "asymptotic_eigenvalues",
+    "eigenvalues_at_wavenumber", "homogeneous_modes", "onset_density",
+]

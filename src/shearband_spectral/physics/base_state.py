@@ -1,0 +1,94 @@
+"""Uniform shear flow (USF), the base state of eq. baseState.
+
+φ⁰ = φ_0, u⁰ = y, v⁰ = 0, T⁰ = T_0 = f_2/f_5 (viscous heating balances
+collisional dissipation).  The dimensionless transport coefficients of
+eq. dimlessTransCoeff and their partial derivatives entering eq. Loperator
+are evaluated at (φ_0, T_0).
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from .._validation import in_range
+from .effects import Effects
+from .gdl import GDL
+
+D = 2  # hard disks
+
+
+class USF:
+    """Uniform shear flow of hard disks between walls at y = ±1/2.
+
+    Parameters
+    ----------
+    phi : float or array
+        Mean solid fraction φ_0, in (0, φ_c).
+    e : float or array
+        Restitution coefficient, in [0, 1): at e = 1 nothing dissipates and
+        T_0 = f_2/f_5 is infinite.
+    H : float or array
+        Channel width in particle diameters, > 0.
+    model : GDL
+        Constitutive model (variant and χ parameters).
+    effects : Effects or mapping, optional
+        Which terms of the perturbation equations are assembled.
+
+    Arrays broadcast; every attribute then has the broadcast shape.
+
+    Attributes (eq. dimlessTransCoeff at the base state; eq. Loperator partials)
+    -------------------------------------------------------------------------
+    T0, p, eta, gamma, lam (= γ − (2/d)η), kappa, mu, D0, D1,
+    p_phi, p_T, eta_phi, eta_T, D0_phi, D0_T; ``f`` holds the f_i and ∂f_i/∂φ.
+    """
+
+    def __init__(self, phi, e, H, model: GDL | None = None, effects=None):
+        self.model = model if model is not None else GDL()
+        if not isinstance(self.model, GDL):
+            raise ValueError(f"model must be a GDL instance, got {self.model!r}")
+        self.effects = Effects.from_mapping(effects)
+        phi, e = self.model.check(phi, e, e_max_open=True)
+        H = in_range("H", H, 0.0, np.inf, lo_open=True, hi_open=True, note="channel width in particle diameters")
+        phi, e, H = np.broadcast_arrays(phi, e, H)
+        self.phi, self.e, self.H = (np.array(a, dtype=float) for a in (phi, e, H))
+        f = self.f = self.model.coefficients(self.phi, self.e)
+        bad = (f.f5 <= 0) | (f.f2 <= 0)
+        if np.any(bad):
+            i = np.unravel_index(np.argmax(bad), bad.shape) if bad.ndim else ()
+            raise ValueError(
+                f"no uniform shear flow for the {self.model.variant!r} GDL variant at phi={float(self.phi[i])!r}, "
+                f"e={float(self.e[i])!r}: T0 = f2/f5 needs f2 > 0 and f5 > 0, got f2={float(f.f2[i])!r}, "
+                f"f5={float(f.f5[i])!r} (outside the model's domain)")
+        T0 = self.T0 = f.f2 / f.f5
+        sT = np.sqrt(T0)
+        self.p = f.f1 * T0
+        self.eta = f.f2 * sT
+        self.gamma = f.f3 * sT
+        self.lam = self.gamma - (2.0 / D) * self.eta
+        self.kappa = f.f4 * sT
+        self.mu = f.f4h * T0 * sT
+        self.D0 = f.f5 * T0 * sT
+        self.D1 = f.f5u * T0
+        self.p_phi = f.f1_phi * T0
+        self.p_T = f.f1
+        self.eta_phi = f.f2_phi * sT
+        self.eta_T = 0.5 * f.f2 / sT
+        self.D0_phi = f.f5_phi * T0 * sT
+        self.D0_T = 1.5 * f.f5 * sT
+
+    @property
+    def shape(self) -> tuple:
+        return self.phi.shape
+
+    @property
+    def scalar(self) -> bool:
+        return self.phi.ndim == 0
+
+    def __repr__(self) -> str:
+        if self.scalar:
+            return (f"USF(phi={float(self.phi)!r}, e={float(self.e)!r}, H={float(self.H)!r}, "
+                    f"variant={self.model.variant!r})")
+        return f"USF(shape={self.shape}, variant={self.model.variant!r})"
+
+    def with_width(self, H) -> "USF":
+        """Same (φ, e, model, effects) at another channel width."""
+        return USF(self.phi, self.e, H, self.model, self.effects)
