@@ -13,11 +13,14 @@ from .operators.reduced import (
     reduced_matrix, reduced_eigenvalues, dispersion_coefficients, dispersion_parts,
     asymptotic_eigenvalues, eigenvalues_at_wavenumber, homogeneous_modes,
 )
+from .solvers import Spectrum, solve, CrossCheckWarning
 from .analysis.onset import onset_density
+from .analysis.dominant import dominant, DominantMode, accumulation_point, minimum_N
 
 __all__ = [
     "GDL", "GDLCoefficients", "USF", "Effects", "EFFECT_NAMES", "PairCorrelation", "cumulant",
     "starred_quantities", "friction_coefficient", "reduced_matrix", "reduced_eigenvalues",
     "dispersion_coefficients", "dispersion_parts", "asymptotic_eigenvalues",
-    "eigenvalues_at_wavenumber", "homogeneous_modes", "onset_density",
+    "eigenvalues_at_wavenumber", "homogeneous_modes", "Spectrum", "solve", "CrossCheckWarning",
+    "onset_density", "dominant", "DominantMode", "accumulation_point", "minimum_N",
 ]

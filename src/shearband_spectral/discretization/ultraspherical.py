@@ -1,0 +1,69 @@
+"""Sparse ultraspherical (Olver–Townsend) operators for Chebyshev-T series on
+y ∈ [−1/2, 1/2] (x = 2y ∈ [−1, 1]).
+
+A field is f(y) = Σ_{n<M} a_n T_n(2y).  Differentiation maps T-coefficients
+to C^(λ)-coefficients and conversion maps C^(λ) to C^(λ+1); both are banded,
+so an equation of differential order K written in the C^(K) basis is a sparse,
+well-conditioned matrix whose round-off does not grow like the N^(2K) of
+collocation differentiation matrices.
+
+    d^λ T_n / dx^λ = 2^(λ−1) (λ−1)! n C^(λ)_{n−λ}            (λ ≥ 1)
+    T_n = (U_n − U_{n−2}) / 2,  T_0 = U_0,  T_1 = U_1 / 2     (S_0)
+    C^(λ)_n = λ/(n+λ) (C^(λ+1)_n − C^(λ+1)_{n−2})              (S_λ, λ ≥ 1)
+"""
+from __future__ import annotations
+
+from functools import lru_cache
+from math import factorial
+
+import numpy as np
+import scipy.sparse as sp
+
+
+@lru_cache(maxsize=64)
+def derivative(M: int, lam: int) -> sp.csr_matrix:
+    """d^λ/dy^λ from T coefficients to C^(λ) coefficients (M × M, includes 2^λ of y = x/2)."""
+    if lam == 0:
+        return sp.identity(M, format="csr")
+    n = np.arange(lam, M)
+    vals = 2.0 ** (lam - 1) * factorial(lam - 1) * n * 2.0**lam
+    return sp.csr_matrix((vals, (n - lam, n)), shape=(M, M))
+
+
+@lru_cache(maxsize=64)
+def conversion(M: int, lam: int) -> sp.csr_matrix:
+    """S_λ: C^(λ) → C^(λ+1) coefficients (λ = 0 means T → U)."""
+    n = np.arange(M)
+    if lam == 0:
+        diag = np.where(n == 0, 1.0, 0.5)
+        off = -0.5 * np.ones(M - 2)
+    else:
+        diag = lam / (n + lam)
+        off = -lam / (n[2:] + lam)
+    return sp.csr_matrix(sp.diags([diag, off], [0, 2], shape=(M, M)))
+
+
+@lru_cache(maxsize=64)
+def convert(M: int, frm: int, to: int) -> sp.csr_matrix:
+    """S_{to−1} ··· S_{frm}: C^(frm) → C^(to) (frm = 0 is the T basis)."""
+    out = sp.identity(M, format="csr")
+    for lam in range(frm, to):
+        out = conversion(M, lam) @ out
+    return out.tocsr()
+
+
+def operator(M: int, order: int, level: int) -> sp.csr_matrix:
+    """d^order/dy^order from T coefficients to the C^(level) basis."""
+    if order > level:
+        raise ValueError(f"derivative order {order} exceeds the equation level {level}")
+    return (convert(M, max(order, 0), level) @ derivative(M, order)).tocsr()
+
+
+def boundary_rows(M: int, order: int) -> np.ndarray:
+    """Rows evaluating d^order f/dy^order at y = −1/2 and y = +1/2 (order 0 or 1)."""
+    n = np.arange(M)
+    if order == 0:
+        return np.vstack([(-1.0) ** n, np.ones(M)])
+    if order == 1:
+        return 2.0 * np.vstack([(-1.0) ** (n + 1) * n**2, n**2.0])
+    raise ValueError("only Dirichlet (0) and Neumann (1) boundary rows are needed")

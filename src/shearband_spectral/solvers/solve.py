@@ -1,0 +1,159 @@
+"""``solve``: the wall-bounded eigenproblem of the USF, checked.
+
+Every solve (1) computes at N and at a second resolution N_check and keeps
+only the eigenvalues that agree (``solvers.resolution``), (2) labels each kept
+mode with its β from the eigenfunction (``solvers.identify``) and (3) compares
+the leading modes with the analytic L1 eigenvalues of that β
+(``operators.reduced``), recording the worst relative difference; above
+``crosscheck_tol`` it warns and marks the result.
+"""
+from __future__ import annotations
+
+import warnings
+
+import numpy as np
+
+from .._validation import positive_int
+from ..operators.collocation import collocation_pencil
+from ..operators.pencil import check_N
+from ..operators.reduced import dispersion_parts, homogeneous_modes, reduced_eigenvalues
+from ..operators.ultraspherical import ultraspherical_pencil
+from ..physics.base_state import USF
+from .eig import dense_eigs, sparse_eigs
+from .identify import identify_modes
+from .resolution import drift_ratios
+from .spectrum import Spectrum
+
+BUILDERS = {"ultraspherical": ultraspherical_pencil, "collocation": collocation_pencil}
+DEDALUS_METHODS = ("dedalus", "dedalus-sparse")
+METHODS = tuple(BUILDERS) + DEDALUS_METHODS
+
+
+class CrossCheckWarning(UserWarning):
+    """A solve disagrees with the analytic L1 reduction beyond its tolerance."""
+
+
+def rate_scale(state) -> float:
+    """The spectrum's natural rate a30 = f5 √T0 / φ0 (thermal relaxation of a
+    uniform T'), used to judge |ω| near 0 on an absolute footing."""
+    return float(dispersion_parts(state, 1)["a30"])
+
+
+def reference_eigenvalues(state, omega: np.ndarray, beta: np.ndarray) -> np.ndarray:
+    """The L1 eigenvalue of mode β nearest each ω (β = 0: the β = 0 block)."""
+    ref = np.empty(omega.shape, dtype=complex)
+    for b in np.unique(beta):
+        sel = beta == b
+        cand = homogeneous_modes(state)[-1:] if b == 0 else reduced_eigenvalues(state, int(b))
+        ref[sel] = cand[np.argmin(np.abs(omega[sel, None] - cand[None, :]), axis=1)]
+    return ref
+
+
+def _check_state(state):
+    if not isinstance(state, USF):
+        raise ValueError(f"state must be a USF, got {type(state).__name__}")
+    if not state.scalar:
+        raise ValueError(f"solve needs a single state (scalar phi, e, H), got shape {state.shape}")
+
+
+def _eigs(method, state, N, k, sigma):
+    if method in DEDALUS_METHODS:
+        from ..operators.dedalus_form import dedalus_eigs  # imports Dedalus lazily
+        return dedalus_eigs(state, N, k=k, sigma=sigma, sparse=(method == "dedalus-sparse"))
+    pencil = BUILDERS[method](state, N)
+    lam, Z = dense_eigs(pencil, sigma) if k is None else sparse_eigs(pencil, k, sigma)
+    return pencil, lam, Z
+
+
+def solve(state, N: int = 64, method: str = "ultraspherical", k: int | None = None, target=None, *,
+          N_check: int | None = None, resolution_tol: float = 1e-8, crosscheck_tol: float = 1e-8,
+          min_purity: float = 0.9, n_check: int = 6) -> Spectrum:
+    """Eigenvalues of the wall-bounded problem (eq. matevp) for a USF.
+
+    Parameters
+    ----------
+    state : USF
+        A single base state.
+    N : int
+        Chebyshev degree (N + 1 nodes or coefficients), at least 8.
+    method : {"ultraspherical", "collocation", "dedalus", "dedalus-sparse"}
+        Discretization.  "ultraspherical" (default) is sparse and well
+        conditioned; "collocation" is Chebyshev collocation on grids (its
+        round-off grows like N^4); the Dedalus paths need Dedalus installed.
+    k : int, optional
+        Compute only the k modes nearest ``target`` (sparse shift-invert);
+        default: the whole spectrum (dense).
+    target : complex, optional
+        Shift σ (default 0: the leading modes of the USF lie near the neutral
+        line, and the shift-inverted solves are most accurate near σ).
+    N_check : int, optional
+        Second resolution of the resolution check (default N + max(8, N // 2)).
+    resolution_tol : float
+        Largest nearest-drift ratio kept.
+    min_purity : float
+        Modes whose eigenfunction puts less than this share of its energy in
+        one β are not resolved sin/cos shapes and are rejected too.
+    crosscheck_tol : float
+        Largest relative difference to L1 on the ``n_check`` leading modes
+        before a ``CrossCheckWarning``.
+    """
+    _check_state(state)
+    if method not in METHODS:
+        raise ValueError(f"method must be one of {list(METHODS)}, got {method!r}")
+    N = check_N(N)
+    N2 = check_N(N_check if N_check is not None else N + max(8, N // 2), "N_check")
+    if N2 <= N:
+        raise ValueError(f"N_check must exceed N={N}, got {N2}")
+    if k is not None:
+        k = positive_int("k", k, minimum=1)
+    sigma = 0.0 if target is None else complex(target)
+    if sigma.imag == 0:
+        sigma = sigma.real
+
+    scale = rate_scale(state)
+    floor = 1e-6 * scale
+    kk = None if k is None else k + max(4, k // 2)
+    pencil, lam, Z = _eigs(method, state, N, kk, sigma)
+    _, mu, _ = _eigs(method, state, N2, None if kk is None else kk + 4, sigma)
+    order = np.lexsort((-lam.imag, -lam.real))
+    lam, Z = lam[order], Z[:, order]
+    mu = mu[np.lexsort((-mu.imag, -mu.real))]
+    _, near = drift_ratios(lam, mu, floor)
+    keep = near <= resolution_tol
+    rejected = int(np.count_nonzero(~keep))
+    lam, Z, near = lam[keep], Z[:, keep], near[keep]
+    beta, purity = identify_modes(pencil, Z)
+    pure = purity >= min_purity
+    rejected += int(np.count_nonzero(~pure))
+    lam, Z, near, beta, purity = lam[pure], Z[:, pure], near[pure], beta[pure], purity[pure]
+    if k is not None and lam.size > k:
+        closest = np.sort(np.argsort(np.abs(lam - sigma), kind="stable")[:k])
+        lam, Z, near, beta, purity = lam[closest], Z[:, closest], near[closest], beta[closest], purity[closest]
+
+    ref = reference_eigenvalues(state, lam, beta)
+    rel = np.abs(lam - ref) / np.maximum(np.abs(ref), floor)
+    worst = float(rel[:n_check].max()) if lam.size else np.inf
+    ok = bool(worst <= crosscheck_tol)
+    if not ok:
+        warnings.warn(f"{method} solve of {state!r} at N={N}: leading modes differ from L1 by {worst:.3g} "
+                      f"(> {crosscheck_tol:g}); treat these eigenvalues with care", CrossCheckWarning,
+                      stacklevel=2)
+    scale_vec = _normalisation(pencil, Z)
+    return Spectrum(state=state, method=method, N=N, N_check=N2, eigenvalues=lam, beta=beta, purity=purity,
+                    reference=ref, relative_difference=rel, crosscheck=worst, crosscheck_ok=ok,
+                    crosscheck_tol=crosscheck_tol, rejected=rejected, drift=near, target=sigma, k=k,
+                    _vectors=Z, _pencil=pencil, _scale=scale_vec)
+
+
+def _normalisation(pencil, Z):
+    """Per-mode divisor making φ'(−1/2) = 1 (T'(−1/2) = 1 when φ' ≡ 0)."""
+    if Z.shape[1] == 0:
+        return np.ones(0, dtype=complex)
+    from ..discretization.chebyshev import chebyshev_nodes
+    y = chebyshev_nodes(2 * pencil.N)
+    vals = pencil.evaluate(Z, y)
+    size = {f: np.max(np.abs(v), axis=0) for f, v in vals.items()}
+    total = sum(size.values())
+    wall = pencil.evaluate(Z, [-0.5])
+    use_phi = size["phi"] >= 1e-8 * total
+    return np.where(use_phi, wall["phi"][0], wall["T"][0])

@@ -1,0 +1,144 @@
+"""Wall-bounded operator: against the exact sin/cos solution (L1), a second
+discretization, and the structure the walls impose."""
+import warnings
+
+import numpy as np
+import pytest
+
+import shearband_spectral as sb
+from shearband_spectral.solvers import solve
+from shearband_spectral.operators.ultraspherical import ultraspherical_pencil
+from shearband_spectral.operators.collocation import collocation_pencil
+
+METHODS = ["ultraspherical", "collocation"]
+
+
+def l1_spectrum(state, beta_max=400):
+    w = np.concatenate([sb.reduced_eigenvalues(state, b) for b in range(1, beta_max)]
+                       + [sb.homogeneous_modes(state)[-1:]])
+    return w[np.lexsort((-w.imag, -w.real))]
+
+
+@pytest.mark.parametrize("method", METHODS)
+def test_six_leading_equal_L1_at_N48(method):
+    s = sb.USF(0.5, 0.6, 20)
+    spec = solve(s, 48, method=method)
+    ref = l1_spectrum(s)
+    np.testing.assert_allclose(spec.eigenvalues[:6], ref[:6], rtol=1e-10)
+    assert spec.crosscheck < 1e-10 and spec.crosscheck_ok
+    assert list(spec.beta[:6]) == [1, 2, 3, 1, 1, 4]
+
+
+@pytest.mark.parametrize("method", METHODS)
+def test_stable_state_dominant_is_L1_not_zero(method):
+    s = sb.USF(0.3, 0.6, 20)
+    spec = solve(s, 48, method=method)
+    ref = l1_spectrum(s)[0]
+    assert ref == pytest.approx(-0.0046256, abs=5e-7)
+    assert spec.leading == pytest.approx(ref, rel=1e-10)
+
+
+@pytest.mark.parametrize("method", METHODS)
+@pytest.mark.parametrize("state", [(0.3, 0.6, 20), (0.5, 0.6, 20), (0.6, 0.9, 1000), (0.05, 0.9, 5)])
+def test_no_eigenvalue_near_zero(method, state):
+    s = sb.USF(*state)
+    ref = l1_spectrum(s, 2000)
+    scale = sb.dispersion_parts(s, 1)["a30"]
+    assert np.min(np.abs(ref)) > 1e-9 * scale  # L1 has none there
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", sb.CrossCheckWarning)  # the dilute state's accumulation point
+        spec = solve(s, 64, method=method)
+    assert np.min(np.abs(spec.eigenvalues)) > 1e-9 * scale
+    if method == "ultraspherical":  # and nothing is lost: the smallest |ω| is L1's
+        assert np.min(np.abs(spec.eigenvalues)) == pytest.approx(np.min(np.abs(ref)), rel=1e-10)
+
+
+def test_pencil_has_no_infinite_eigenvalues_and_no_mean_density_mode():
+    s = sb.USF(0.5, 0.6, 20)
+    for build in (ultraspherical_pencil, collocation_pencil):
+        p = build(s, 32)
+        A = p.A.toarray() if p.sparse else p.A
+        B = p.B.toarray()
+        assert np.linalg.matrix_rank(B) == B.shape[0]          # regular: no infinite eigenvalues
+        w = np.linalg.eigvals(np.linalg.solve(B, A))
+        assert np.all(np.isfinite(w))
+        assert A.shape[0] == 4 * 32 - 5                         # P_N^3 × zero-mean P_{N-2}
+
+
+def test_thermal_beta0_mode_is_found():
+    s = sb.USF(0.5, 0.6, 20)
+    spec = solve(s, 48)
+    a30 = sb.dispersion_parts(s, 1)["a30"]
+    i = np.nonzero(spec.beta == 0)[0]
+    assert i.size == 1
+    assert spec.eigenvalues[i[0]] == pytest.approx(-a30, rel=1e-11)
+
+
+def test_conjugate_pairs_and_order():
+    spec = solve(sb.USF(0.45, 0.4, 30), 48)
+    w = spec.eigenvalues
+    assert np.all(np.diff(w.real) <= 1e-15)
+    cw = np.sort_complex(w.conj())
+    np.testing.assert_allclose(np.sort_complex(w), cw, rtol=1e-9, atol=1e-12)
+
+
+def test_two_discretizations_agree():
+    s = sb.USF(0.62, 0.75, 35)
+    a = solve(s, 40, method="ultraspherical")
+    b = solve(s, 40, method="collocation")
+    np.testing.assert_allclose(a.eigenvalues[:8], b.eigenvalues[:8], rtol=1e-9)
+
+
+@pytest.mark.parametrize("H,beta", [(20, 1), (40, 2), (50, 3)])
+def test_eigenfunctions_match_analytic_shapes(H, beta):
+    """fig:solutions: φ' = cos, u' v' ∝ sin, T' ∝ cos of πβ(y + 1/2), amplitudes from L1."""
+    s = sb.USF(0.5, 0.6, H)
+    spec = solve(s, 48)
+    i = 0
+    assert spec.beta[i] == beta
+    w, V = np.linalg.eig(sb.reduced_matrix(s, beta))
+    j = np.argmin(np.abs(w - spec.eigenvalues[i]))
+    X = V[:, j] / V[0, j]                                     # φ1 = 1, as our normalisation
+    y = np.linspace(-0.5, 0.5, 301)
+    ef = spec.eigenfunction(i)(y)
+    c, sn = np.cos(np.pi * beta * (y + 0.5)), np.sin(np.pi * beta * (y + 0.5))
+    exact = {"phi": X[0] * c, "u": X[1] * sn, "v": X[2] * sn, "T": X[3] * c}
+    for f in exact:
+        err = np.max(np.abs(ef[f] - exact[f])) / np.max(np.abs(exact[f]))
+        assert err < 1e-8, (f, err)
+    assert spec.eigenfunction(i)(-0.5)["phi"] == pytest.approx(1.0, abs=1e-13)
+
+
+def test_convergence_geometric_then_flat():
+    s = sb.USF(0.5, 0.6, 20)
+    ref = l1_spectrum(s)[0]
+    Ns = [8, 12, 16, 20, 24, 64, 128, 256, 512]
+    err = {}
+    for N in Ns:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", sb.CrossCheckWarning)
+            lead = solve(s, N, k=4, resolution_tol=np.inf, min_purity=0.0).eigenvalues  # raw, unfiltered
+        err[N] = np.min(np.abs(lead - ref)) / abs(ref)
+    # geometric decrease while resolution limits
+    pre = [err[N] for N in (8, 12, 16, 20)]
+    assert all(b < 0.2 * a for a, b in zip(pre, pre[1:])), pre
+    # round-off floor: no more than 10x growth from 64 to 512
+    assert err[512] <= 10 * max(err[64], 1e-15), err
+    assert max(err[N] for N in (64, 128, 256, 512)) < 1e-11
+
+
+def test_sparse_and_dense_agree_and_report_checks():
+    s = sb.USF(0.6, 0.9, 200)
+    dense = solve(s, 64)
+    sparse = solve(s, 64, k=6, target=dense.leading.real)
+    np.testing.assert_allclose(sparse.leading, dense.leading, rtol=1e-11)
+    assert dense.rejected > 0 and dense.N_check > dense.N
+    assert np.all(dense.purity[:6] > 0.99)
+
+
+def test_effect_switch_changes_only_its_term():
+    s = sb.USF(0.5, 0.6, 20)
+    off = sb.USF(0.5, 0.6, 20, effects={"dufour": False})
+    spec = solve(off, 48)
+    assert spec.crosscheck < 1e-10   # checked against L1 without μ
+    assert abs(spec.leading - solve(s, 48).leading) > 1e-6
