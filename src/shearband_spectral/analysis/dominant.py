@@ -2,9 +2,10 @@
 
 Analytic path.  L1's spectrum depends on β and H only through the wavenumber
 q = πβ/H (``operators.reduced``).  So ω^l is one function of q per (φ, e),
-evaluated for many β at once as a stack of 4×4 eigenproblems; a sweep over H
-reuses it (``growth_rate_map``).  The β searched are 1..B with
-q_B = πB/H ≥ ``q_max``; beyond, ω^l(q) approaches the accumulation point
+sampled once on a log grid of q; L1 is then solved exactly only at the integer
+β next to each local maximum (``dominant_over_widths``), and one such sample
+serves every width of a sweep (``growth_rate_map``).  q runs up to
+``q_max``; beyond, ω^l(q) approaches the accumulation point
 ω_∞ = −a06/a16 of the spectrum (the large-q root of a1 ω + a0 = 0).  When
 ω^l still rises at q_max toward a larger ω_∞, the supremum over β is that
 limit and is not attained: we report ω_∞ and flag it.
@@ -16,9 +17,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..operators.reduced import dispersion_parts, eigenvalues_at_wavenumber
+from ..physics.base_state import USF
 
 Q_MAX = 50.0          # inverse particle diameters: far beyond any continuum scale
-DENSE_BETA_LIMIT = 20000
 
 
 class DominantMode(tuple):
@@ -56,33 +57,62 @@ def least_stable(state, beta) -> np.ndarray:
     return eigenvalues_at_wavenumber(state, q)[..., 0]
 
 
-def _beta_candidates(H: float, q_max: float) -> np.ndarray:
-    B = int(np.ceil(q_max * H / np.pi))
-    if B <= DENSE_BETA_LIMIT:
-        return np.arange(1, B + 1)
-    # very wide channels: every β up to the dense limit, then a log grid
-    tail = np.unique(np.round(np.geomspace(DENSE_BETA_LIMIT, B, 4000)).astype(np.int64))
-    return np.concatenate([np.arange(1, DENSE_BETA_LIMIT), tail])
-
-
 def dominant_analytic(state, q_max: float = Q_MAX) -> DominantMode:
     if not state.scalar:
         raise ValueError(f"dominant needs a single state, got shape {state.shape}")
+    w, b, lim = dominant_over_widths(state.phi, state.e, np.array([float(state.H)]), state.model,
+                                     state.effects, q_max=q_max)
+    if lim[0]:
+        return DominantMode(complex(w[0]), None, True)
+    return DominantMode(complex(w[0]), int(b[0]), False)
+
+
+def dominant_over_widths(phi, e, H, model=None, effects=None, n_q: int = 400, q_max: float = Q_MAX):
+    """ω^d for one (φ, e) and many widths H (1-D array): (omega, beta, at_limit).
+
+    L1 depends on (β, H) only through q = πβ/H, so the least stable eigenvalue
+    ω^l(q) is sampled once on a log grid of q covering every width; near each
+    of its local maxima (and at β = 1) L1 is then solved exactly at the few
+    integer β that can attain the maximum for each H.  ``at_limit`` marks the
+    widths whose supremum is the accumulation point ω_∞ (beta = 0 there)."""
+    H = np.asarray(H, dtype=float)
+    s1 = USF(phi, e, 1.0, model, effects)
+    q = np.geomspace(np.pi / H.max(), q_max, n_q)
+    wl = eigenvalues_at_wavenumber(s1, q)[:, 0]
+    r = wl.real
+    # interior local maxima; the ends need no candidates: q = π/H_max is β = 1
+    # (always a candidate) and a maximum at q_max is the rise toward ω_∞
+    peaks = [i for i in range(1, n_q - 1) if r[i] >= r[i - 1] and r[i] >= r[i + 1]]
+    rising_tail = r[-1] > r[-2]
+    cands = [np.ones_like(H)]
+    for i in peaks:
+        lo, hi = q[max(i - 1, 0)], q[min(i + 1, n_q - 1)]
+        b_lo = np.maximum(np.floor(lo * H / np.pi), 1)
+        b_hi = np.maximum(np.ceil(hi * H / np.pi), 1)
+        span = int(np.max(b_hi - b_lo)) + 1
+        for d in range(span):
+            cands.append(np.minimum(b_lo + d, b_hi))
+    betas = np.stack(cands, axis=1)                         # (nH, ncand)
+    w = eigenvalues_at_wavenumber(s1, np.pi * betas / H[:, None])[..., 0]
+    j = np.argmax(w.real, axis=1)
+    omega = w[np.arange(H.size), j]
+    beta = betas[np.arange(H.size), j].astype(int)
+    at_limit = np.zeros(H.size, dtype=bool)
+    if rising_tail:
+        w_inf = accumulation_point(s1)
+        lim = w_inf > omega.real
+        omega = np.where(lim, w_inf + 0j, omega)
+        beta = np.where(lim, 0, beta)
+        at_limit = lim
+    return omega, beta, at_limit
+
+
+def dominant_brute_force(state, q_max: float = Q_MAX) -> DominantMode:
+    """Every β up to q_max H/π (slow for wide channels; the reference for tests)."""
     H = float(state.H)
-    betas = _beta_candidates(H, q_max)
+    betas = np.arange(1, int(np.ceil(q_max * H / np.pi)) + 1)
     wl = least_stable(state, betas)
     i = int(np.argmax(wl.real))
-    if betas.size > DENSE_BETA_LIMIT - 1 and i >= DENSE_BETA_LIMIT - 1:
-        # refine between the neighbouring log-grid points
-        lo, hi = betas[max(i - 1, 0)], betas[min(i + 1, betas.size - 1)]
-        fine = np.arange(lo, hi + 1)
-        wf = least_stable(state, fine)
-        j = int(np.argmax(wf.real))
-        betas, wl, i = fine, wf, j
-    w_inf = accumulation_point(state)
-    rising = i == betas.size - 1 and betas.size > 1 and wl[-1].real > wl[-2].real
-    if rising and w_inf > wl[i].real:
-        return DominantMode(complex(w_inf), None, True)
     return DominantMode(complex(wl[i]), int(betas[i]), False)
 
 

@@ -1,0 +1,140 @@
+"""Neutral stability curves ω^d_r = 0 in the (H, φ), (H, e) and (e, φ) planes.
+
+Each curve is traced along a parameter (φ, e or φ) and, at every parameter
+value, the neutral value of the other variable is *bracketed* on a grid
+(sign change of a continuous function) and *polished* with Brent's method —
+never read off contour pixels.  Two smooth functions are available:
+
+* ``method="closed-form"``: the stationary root a0 = 0 (``critical``), i.e.
+  H = H_c(φ, e), or H_c(φ, e) − H = 0 solved for e;
+* ``method="eigenvalue"``: ω^d_r itself (max over β of the least stable L1
+  eigenvalue; continuous in every variable, kinks at mode crossings do not
+  hurt a bracketing root finder).
+
+``crosscheck`` reruns the other method at a subset of points and records the
+worst relative disagreement; ``unstable_above`` tells, per point, whether the
+USF is unstable when the root variable exceeds the root (read from the sign
+of ω^d_r just beyond it).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+from scipy.optimize import brentq
+
+from ..physics.base_state import USF
+from ..physics.gdl import GDL
+from .critical import critical_width
+from .dominant import dominant_analytic, dominant_over_widths
+
+PLANES = {  # plane: (parameter traced, root variable, fixed variable)
+    "H-phi": ("phi", "H", "e"),
+    "H-e": ("e", "H", "phi"),
+    "e-phi": ("phi", "e", "H"),
+}
+DEFAULT_RANGE = {"phi": (0.02, 0.815), "e": (0.0, 0.995), "H": (1.0, 1e4)}
+
+
+@dataclass
+class NeutralCurve:
+    plane: str
+    fixed: dict
+    parameter: str              # traced variable
+    variable: str               # root variable
+    param: np.ndarray           # one entry per point
+    value: np.ndarray           # neutral value of ``variable`` at ``param``
+    unstable_above: np.ndarray  # bool per point
+    method: str
+    crosscheck: float = np.nan  # worst relative difference to the other method
+    checked_points: int = 0
+    extra: dict = field(default_factory=dict)
+
+    def as_columns(self) -> dict:
+        return {self.parameter: self.param, self.variable: self.value,
+                "unstable_above": self.unstable_above.astype(int)}
+
+
+def _growth(vals, model, effects):
+    s = USF(vals["phi"], vals["e"], vals["H"], model, effects)
+    return dominant_analytic(s)[0].real
+
+
+def _closed_function(var, vals, model, effects):
+    if var == "H":
+        return None  # explicit: H = H_c
+    # e-phi: H_c(φ, e) − H, with H_c = ∞ mapped to a large positive number
+    def g(e):
+        Hc = critical_width(vals["phi"], e, model, effects)
+        return (min(Hc, 1e300) if np.isfinite(Hc) else 1e300) - vals["H"]
+    return g
+
+
+def _roots(fun, grid, xtol, grid_values=None):
+    vals = np.array([fun(x) for x in grid]) if grid_values is None else grid_values
+    out = []
+    for i in np.nonzero(np.sign(vals[:-1]) * np.sign(vals[1:]) < 0)[0]:
+        out.append(brentq(fun, grid[i], grid[i + 1], xtol=xtol, rtol=1e-15))
+    return out
+
+
+def neutral_curve(plane: str, fixed: dict, *, num: int = 120, param_range=None, var_range=None,
+                  method: str = "closed-form", model: GDL | None = None, effects=None,
+                  n_grid: int = 160, check_points: int = 8) -> NeutralCurve:
+    """Trace ω^d_r = 0 in ``plane`` ("H-phi", "H-e" or "e-phi") with the third
+    variable given in ``fixed`` (e.g. ``{"e": 0.6}``)."""
+    if plane not in PLANES:
+        raise ValueError(f"plane must be one of {list(PLANES)}, got {plane!r}")
+    param, var, fix = PLANES[plane]
+    if set(fixed) != {fix}:
+        raise ValueError(f"plane {plane!r} needs fixed={{{fix!r}: value}}, got {fixed!r}")
+    if method not in ("closed-form", "eigenvalue"):
+        raise ValueError(f"method must be 'closed-form' or 'eigenvalue', got {method!r}")
+    model = model if model is not None else GDL()
+    p_lo, p_hi = param_range or DEFAULT_RANGE[param]
+    v_lo, v_hi = var_range or DEFAULT_RANGE[var]
+    params = np.linspace(p_lo, p_hi, num)
+    grid = np.geomspace(v_lo, v_hi, n_grid) if var == "H" else np.linspace(v_lo, v_hi, n_grid)
+    xtol = 1e-12 * (v_hi if var != "H" else 1.0)
+
+    pts, vals_out = [], []
+    for p in params:
+        base = {fix: float(fixed[fix]), param: float(p)}
+        if method == "closed-form" and var == "H":
+            Hc = critical_width(base["phi"], base["e"], model, effects)
+            roots = [Hc] if np.isfinite(Hc) and v_lo <= Hc <= v_hi and Hc > 0 else []
+        elif method == "closed-form":
+            roots = _roots(_closed_function(var, base, model, effects), grid, xtol)
+        else:
+            f = lambda x, base=base: _growth({**base, var: x}, model, effects)
+            gv = None
+            if var == "H":  # one sample of ω^l(q) serves the whole grid of widths
+                gv = dominant_over_widths(base["phi"], base["e"], grid, model, effects)[0].real
+            roots = _roots(f, grid, xtol, gv)
+        for r in roots:
+            pts.append(p)
+            vals_out.append(r)
+    param_arr, value_arr = np.array(pts), np.array(vals_out)
+    above = np.array([_growth({fix: fixed[fix], param: p, var: v * (1 + 1e-6)}, model, effects) > 0
+                      for p, v in zip(param_arr, value_arr)], dtype=bool)
+    curve = NeutralCurve(plane, dict(fixed), param, var, param_arr, value_arr, above, method)
+    if check_points and param_arr.size:
+        idx = np.unique(np.linspace(0, param_arr.size - 1, min(check_points, param_arr.size)).astype(int))
+        worst = 0.0
+        for i in idx:
+            # the other method at the same parameter: the growth rate must vanish at the root
+            vals = {fix: fixed[fix], param: param_arr[i]}
+            f = lambda x: _growth({**vals, var: x}, model, effects)
+            v = value_arr[i]
+            r = brentq(f, v * (1 - 1e-3), v * (1 + 1e-3), xtol=xtol, rtol=1e-15) if method == "closed-form" \
+                else _closed_root(var, vals, v, model, effects, xtol)
+            worst = max(worst, abs(r - v) / abs(v))
+        curve.crosscheck, curve.checked_points = worst, int(idx.size)
+    return curve
+
+
+def _closed_root(var, vals, guess, model, effects, xtol):
+    if var == "H":
+        return float(critical_width(vals["phi"], vals["e"], model, effects))
+    g = _closed_function(var, vals, model, effects)
+    return brentq(g, guess * (1 - 1e-3), min(guess * (1 + 1e-3), 0.99999), xtol=xtol, rtol=1e-15)
