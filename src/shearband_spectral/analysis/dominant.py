@@ -127,7 +127,11 @@ def dominant(state, method: str = "analytic", N: int | None = None, **solve_kw) 
 
     ``method="analytic"`` uses L1 over all β (see module docstring); any
     wall-bounded method ("ultraspherical", "collocation", "dedalus", ...)
-    solves the full operator and returns its least stable resolved mode.
+    solves the full operator and returns its least stable resolved mode with
+    β ≥ 1.  As in the paper, ω^d ranges over the mode numbers β = 1, 2, ...:
+    the channel's β = 0 mode (uniform T', ω = −a30 < 0, in every ``Spectrum``)
+    is the relaxation of the mean temperature, never a band, and can be the
+    least stable mode of a very dilute or narrow channel.
     For a wall-bounded method N defaults to ``minimum_N`` of the analytic
     dominant β; a given N below that minimum is an error that names it.
     """
@@ -151,4 +155,8 @@ def dominant(state, method: str = "analytic", N: int | None = None, **solve_kw) 
         solve_kw.setdefault("k", 6)
         solve_kw.setdefault("target", guide.omega.real)
         spec = solve(state, N, method=method, **solve_kw)
-    return DominantMode(spec.leading, int(spec.beta[0]), False, method, spec)
+    banding = np.nonzero(spec.beta >= 1)[0]
+    if banding.size == 0:
+        raise ValueError(f"no resolved mode with beta >= 1 at N={N} for {state!r}; increase N")
+    i = int(banding[0])
+    return DominantMode(complex(spec.eigenvalues[i]), int(spec.beta[i]), False, method, spec)

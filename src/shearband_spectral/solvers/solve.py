@@ -84,8 +84,9 @@ def solve(state, N: int = 64, method: str = "ultraspherical", k: int | None = No
         Compute only the k modes nearest ``target`` (sparse shift-invert);
         default: the whole spectrum (dense).
     target : complex, optional
-        Shift σ (default 0: the leading modes of the USF lie near the neutral
-        line, and the shift-inverted solves are most accurate near σ).
+        Shift σ (default 1e-3 a30, just on the unstable side of the neutral
+        line, where the leading modes of the USF lie; shift-inverted solves
+        are most accurate near σ).
     N_check : int, optional
         Second resolution of the resolution check (default N + max(8, N // 2)).
     resolution_tol : float
@@ -106,12 +107,16 @@ def solve(state, N: int = 64, method: str = "ultraspherical", k: int | None = No
         raise ValueError(f"N_check must exceed N={N}, got {N2}")
     if k is not None:
         k = positive_int("k", k, minimum=1)
-    sigma = 0.0 if target is None else complex(target)
-    if sigma.imag == 0:
-        sigma = sigma.real
-
     scale = rate_scale(state)
     floor = 1e-6 * scale
+    # The shift must not sit on an eigenvalue: an LU singular to round-off
+    # (e.g. a target equal to the exact dominant ω, or σ = 0 on the neutral
+    # curve) ruins the neighbouring modes.  Default: a little to the unstable
+    # side of the neutral line; any target is moved by 1e-7 of the rate scale.
+    sigma = 1e-3 * scale if target is None else complex(target)
+    sigma = complex(sigma) + 1e-7 * max(abs(sigma), scale)
+    if sigma.imag == 0:
+        sigma = sigma.real
     kk = None if k is None else k + max(4, k // 2)
     pencil, lam, Z = _eigs(method, state, N, kk, sigma)
     _, mu, _ = _eigs(method, state, N2, None if kk is None else kk + 4, sigma)

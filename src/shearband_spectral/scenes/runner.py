@@ -1,0 +1,232 @@
+"""Run a scene: plan its tasks, run only the missing ones, write the outputs.
+
+Resume.  Each finished task is stored at once (atomically) under
+``DIR/.progress/``, next to a fingerprint of the resolved scene.  A rerun
+with the same scene and DIR loads what is there and computes only the rest;
+the numbers are identical because each task is deterministic (fixed ARPACK
+start vectors, one BLAS thread).  When everything is done the figures, tables
+and ``results.json`` are written (each atomically) and ``.progress`` removed.
+"""
+from __future__ import annotations
+
+import hashlib
+import itertools
+import json
+import os
+import shutil
+import signal
+import sys
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from .. import __version__
+from . import plots
+from .executors import execute
+from .outputs import write_csv, write_json
+from .schema import Scene, SceneError, load_scene
+
+SHIPPED = Path(__file__).with_name("shipped")
+
+
+def shipped_scenes() -> dict:
+    """name -> path of the scenes shipped inside the package."""
+    return {p.stem: p for p in sorted(SHIPPED.glob("*.yaml"))}
+
+
+@dataclass
+class SceneResults:
+    out: Path
+    scene: dict
+    analyses: list
+    files: list = field(default_factory=list)
+    computed: int = 0
+    reused: int = 0
+
+    def __getitem__(self, i):
+        return self.analyses[i]
+
+
+def _points(params):
+    return list(itertools.product(params.values("phi"), params.values("e"), params.values("H")))
+
+
+def _plan(scene: Scene, model: dict, out: Path):
+    """Per analysis: list of (key, (task name, kwargs)); plus assembly info."""
+    plan = []
+    for ai, entry in enumerate(scene.analyses):
+        o = entry.options
+        params = getattr(o, "parameters", None) or scene.parameters
+        kind = entry.kind
+        jobs = []
+        if kind == "spectrum":
+            for j, (p, e, H) in enumerate(_points(params)):
+                jobs.append((f"p{j:06d}", ("spectrum_task", dict(model=model, phi=p, e=e, H=H, method=o.method,
+                             N=o.N, k=o.k, target=o.target, n_report=o.n_report))))
+        elif kind == "dominant":
+            for j, (p, e, H) in enumerate(_points(params)):
+                jobs.append((f"p{j:06d}", ("dominant_task", dict(model=model, phi=p, e=e, H=H, method=o.method, N=o.N))))
+        elif kind == "growth_rate_map":
+            axes = [a for a in ("phi", "e", "H") if params.is_sweep(a)]
+            if len(axes) != 2:
+                raise SceneError(f"analyses[{ai}].growth_rate_map: needs exactly two swept parameters, got {axes}")
+            fixed = {a: params.values(a)[0] for a in ("phi", "e", "H") if a not in axes}
+            if "H" in axes:
+                other = axes[0] if axes[1] == "H" else axes[1]
+                for j, v in enumerate(params.values(other)):
+                    jobs.append((f"r{j:06d}", ("map_row_task", dict(model=model, fixed={**fixed, other: v},
+                                 axis_values=None, H_values=params.values("H")))))
+            else:
+                for j, p in enumerate(params.values("phi")):
+                    jobs.append((f"r{j:06d}", ("map_row_task", dict(model=model, fixed=fixed,
+                                 axis_values=[(p, e) for e in params.values("e")], H_values=None))))
+            pts = _points(params)
+            for j in np.unique(np.linspace(0, len(pts) - 1, o.check_points).astype(int)) if o.check_points else []:
+                p, e, H = pts[j]
+                jobs.append((f"w{j:06d}", ("wall_check_task", dict(model=model, phi=p, e=e, H=H, method=o.check_method))))
+        elif kind == "neutral_curve":
+            var_fixed = {"H-phi": "e", "H-e": "phi", "e-phi": "H"}[o.plane]
+            vals = params.values(var_fixed)
+            for j, v in enumerate(vals):
+                jobs.append((f"c{j:04d}", ("neutral_task", dict(model=model, plane=o.plane, fixed={var_fixed: v},
+                             num=o.num, method=o.method))))
+        elif kind == "onset":
+            for j, e in enumerate(params.values("e")):
+                jobs.append((f"e{j:05d}", ("onset_e_task", dict(model=model, e=e))))
+            for j, H in enumerate(params.values("H")):
+                jobs.append((f"h{j:05d}", ("onset_H_task", dict(model=model, H=H))))
+        elif kind == "eigenfunctions":
+            for j, (p, e, H) in enumerate(_points(params)):
+                jobs.append((f"p{j:06d}", ("eigenfunction_task", dict(model=model, phi=p, e=e, H=H, method=o.method,
+                             N=o.N, modes=o.modes, points=o.points))))
+        elif kind == "friction":
+            for j, e in enumerate(params.values("e")):
+                jobs.append((f"e{j:05d}", ("friction_task", dict(model=model, e=e, num=o.num))))
+        elif kind == "convergence":
+            for j, (p, e, H) in enumerate(_points(params)):
+                for m in o.methods:
+                    for N in o.N:
+                        jobs.append((f"p{j:04d}-{m}-N{N:05d}", ("convergence_task", dict(model=model, phi=p, e=e, H=H,
+                                     method=m, N=N, k=o.k))))
+        elif kind == "figure":
+            jobs.append(("fig", ("figure_task", dict(model=model, name=o.name, quick=o.quick, out_dir=str(out),
+                                                     formats=scene.output.formats))))
+        plan.append((ai, kind, params, jobs))
+    return plan
+
+
+def _fingerprint(resolved: dict) -> str:
+    return hashlib.sha256(json.dumps(resolved, sort_keys=True).encode()).hexdigest()
+
+
+def _prepare_dir(out: Path, fingerprint: str, overwrite: bool) -> Path:
+    progress = out / ".progress"
+    ours = (out / "results.json").exists() or progress.exists()
+    if out.exists() and any(out.iterdir()):
+        if overwrite:
+            if not ours:
+                raise SceneError(f"--overwrite refuses to clear {str(out)!r}: it is not a shearband output "
+                                 "directory (no results.json or .progress)")
+            shutil.rmtree(out)
+        elif progress.exists() and (progress / "scene.sha256").exists() and \
+                (progress / "scene.sha256").read_text().strip() == fingerprint:
+            return progress  # resume
+        elif (out / "results.json").exists():
+            raise SceneError(f"output directory {str(out)!r} already holds results; pass --overwrite to replace them")
+        else:
+            raise SceneError(f"output directory {str(out)!r} is not empty and holds no resumable run of this scene; "
+                             "choose another --out or pass --overwrite")
+    progress.mkdir(parents=True, exist_ok=True)
+    from .outputs import atomic_write_text
+    atomic_write_text(progress / "scene.sha256", fingerprint + "\n")
+    return progress
+
+
+class _Terminated(KeyboardInterrupt):
+    pass
+
+
+def _on_sigterm(signum, frame):
+    raise _Terminated()
+
+
+def run_scene(source, out=None, *, workers: int | None = None, overwrite: bool = False, quiet: bool = True,
+              executor: str | None = None, address: str | None = None) -> SceneResults:
+    """Do what ``shearband run`` does; return the results.
+
+    ``source`` is a path, YAML-loaded mapping or Scene.  ``out`` overrides the
+    scene's output.dir (default ``out/<scene name>``)."""
+    scene = load_scene(source)
+    resolved = scene.model_dump(mode="json")
+    resolved["analyses"] = [{a.kind: a.options.model_dump(mode="json")} for a in scene.analyses]
+    out = Path(out or scene.output.dir or Path("out") / scene.name)
+    kind = executor or scene.executor.kind
+    nworkers = workers or scene.executor.workers
+    if workers and workers > 1 and executor is None and scene.executor.kind == "serial":
+        kind = "processes"
+    model = dict(variant=scene.model.variant, phi_f=scene.model.phi_f, phi_c=scene.model.phi_c,
+                 effects=scene.model.effects.model_dump())
+    plan = _plan(scene, model, out)   # validates analysis/parameter combinations before any write
+    progress = _prepare_dir(out, _fingerprint(resolved), overwrite)
+
+    done: dict = {}
+    pending = []
+    for ai, kind_a, _, jobs in plan:
+        for key, job in jobs:
+            path = progress / f"a{ai:03d}-{key}.json"
+            if path.exists():
+                done[(ai, key)] = json.loads(path.read_text())
+            else:
+                pending.append(((ai, key), job))
+    reused = len(done)
+
+    old = signal.signal(signal.SIGTERM, _on_sigterm) if hasattr(signal, "SIGTERM") else None
+    try:
+        show = not quiet and sys.stderr.isatty()
+        from tqdm import tqdm
+        bar = tqdm(total=len(pending), desc=scene.name, unit="task", disable=not show, file=sys.stderr,
+                   mininterval=0.5, delay=1.0)
+        for (ai, key), result in execute(pending, kind, nworkers, address or scene.executor.address):
+            write_json(progress / f"a{ai:03d}-{key}.json", result)
+            done[(ai, key)] = json.loads((progress / f"a{ai:03d}-{key}.json").read_text())
+            bar.update()
+        bar.close()
+    finally:
+        if old is not None:
+            signal.signal(signal.SIGTERM, old)
+
+    results = SceneResults(out=out, scene=resolved, analyses=[], computed=len(pending), reused=reused)
+    for ai, kind_a, params, jobs in plan:
+        parts = [done[(ai, key)] for key, _ in jobs]
+        entry = {"type": kind_a, "options": resolved["analyses"][ai][kind_a], "results": _assemble(kind_a, parts, params)}
+        results.analyses.append(entry)
+    fmt = scene.output.formats
+    for ai, entry in enumerate(results.analyses):
+        results.files += plots.write_outputs(ai, entry, out, fmt)
+    doc = {"shearband_spectral_version": __version__, "scene": resolved, "analyses": results.analyses}
+    write_json(out / "results.json", doc)
+    results.files.append(str(out / "results.json"))
+    shutil.rmtree(progress, ignore_errors=True)
+    return results
+
+
+def _assemble(kind, parts, params):
+    if kind == "growth_rate_map":
+        checks = [p for p in parts if "analytic" in p]
+        parts = [p for p in parts if "analytic" not in p]
+        axes = [a for a in ("phi", "e", "H") if params.is_sweep(a)]
+        omega = np.array([np.array(p["re"]) + 1j * np.array(p["im"]) for p in parts])
+        beta = np.array([p["beta"] for p in parts])
+        lim = np.array([p["at_limit"] for p in parts])
+        if "H" in axes and axes[0] == "H":
+            omega, beta, lim = omega.T, beta.T, lim.T
+        return {"axes": axes, axes[0]: params.values(axes[0]), axes[1]: params.values(axes[1]),
+                "fixed": {a: params.values(a)[0] for a in ("phi", "e", "H") if a not in axes},
+                "growth_rate": omega.real.tolist(), "frequency": omega.imag.tolist(),
+                "beta": beta.tolist(), "at_limit": lim.tolist(), "wall_bounded_checks": checks,
+                "wall_bounded_worst": max([c["relative_difference"] for c in checks if not c["skipped"]],
+                                          default=None)}
+    if kind == "onset":
+        return {"by_e": [p for p in parts if "phi_onset" in p], "by_H": [p for p in parts if "e_onset" in p]}
+    return parts

@@ -1,0 +1,179 @@
+"""The CLI through real subprocesses; scenes, effects, resume, executors."""
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+import yaml
+from scipy.optimize import brentq
+
+import shearband_spectral as sb
+from shearband_spectral.scenes import run_scene
+
+BIN = [sys.executable, "-m", "shearband_spectral.cli"]
+ENV = {**os.environ, "OMP_NUM_THREADS": "1", "MPLBACKEND": "Agg"}
+
+
+def run(args, cwd, timeout=300):
+    return subprocess.run(BIN + args, cwd=cwd, env=ENV, capture_output=True, text=True, timeout=timeout)
+
+
+def write_scene(path, scene):
+    path.write_text(yaml.safe_dump(scene) if not isinstance(scene, str) else scene)
+    return path
+
+
+BASE = {"name": "t", "parameters": {"phi": 0.5, "e": 0.6, "H": 20}, "analyses": ["dominant"]}
+
+
+@pytest.mark.parametrize("scene,words", [
+    ({**BASE, "colour": "red"}, ["colour", "unknown key", "allowed keys"]),
+    ({**BASE, "parameters": {"phi": 0.5, "e": 1.2, "H": 20}}, ["parameters.e", "1.2", "[0, 1)"]),
+    ({**BASE, "parameters": {"phi": 0.5, "e": 0.6, "H": -3}}, ["parameters.H", "-3", "> 0"]),
+    ({**BASE, "analyses": [{"spectrum": {"N": 3}}]}, ["analyses[0].spectrum.N", "3", "greater than or equal to 8"]),
+    ("name: t\nanalyses: [dominant\n", ["not valid YAML"]),
+    ("- dominant\n- spectrum\n", ["must be a YAML mapping", "list"]),
+    ("!!python/object/apply:os.system ['echo hacked']\n", ["not valid YAML"]),
+    ({**BASE, "model": {"effects": {"dufur": False}}}, ["model.effects.dufur", "unknown key"]),
+    ({**BASE, "analyses": ["banding"]}, ["unknown analysis", "banding"]),
+])
+def test_bad_scenes_exit_2_and_write_nothing(tmp_path, scene, words):
+    f = write_scene(tmp_path / "bad.yaml", scene)
+    out = tmp_path / "out"
+    for cmd in (["validate", str(f)], ["run", str(f), "--out", str(out)]):
+        r = run(cmd, tmp_path)
+        assert r.returncode == 2, (cmd, r.stdout, r.stderr)
+        for w in words:
+            assert w in r.stderr, (w, r.stderr)
+    assert not out.exists()
+    assert "hacked" not in r.stdout
+
+
+def test_help_scenes_and_validate(tmp_path):
+    r = run(["--help"], tmp_path)
+    assert r.returncode == 0 and "run" in r.stdout and "validate" in r.stdout
+    r = run(["scenes"], tmp_path)
+    assert r.returncode == 0 and "default" in r.stdout
+    r = run(["validate", "default"], tmp_path)
+    assert r.returncode == 0
+
+
+def test_run_writes_results_and_refuses_to_clobber(tmp_path):
+    f = write_scene(tmp_path / "s.yaml", {**BASE, "analyses": [{"spectrum": {"N": 32}}, "dominant"]})
+    out = tmp_path / "o"
+    r = run(["run", str(f), "--out", str(out), "--quiet"], tmp_path)
+    assert r.returncode == 0, r.stderr
+    doc = json.loads((out / "results.json").read_text())
+    assert doc["scene"]["parameters"]["phi"] == 0.5 and "shearband_spectral_version" in doc
+    ev = doc["analyses"][0]["results"][0]["eigenvalues"][0]
+    assert set(ev) == {"re", "im", "beta"} and ev["beta"] == 1
+    assert ev["re"] == pytest.approx(sb.dominant(sb.USF(0.5, 0.6, 20)).omega.real, rel=1e-10)
+    assert (out / "00_spectrum.csv").exists() and (out / "00_spectrum.png").read_bytes()[:4] == b"\x89PNG"
+    assert not (out / ".progress").exists()
+    assert not list(out.glob(".*.tmp"))
+    r = run(["run", str(f), "--out", str(out)], tmp_path)
+    assert r.returncode == 2 and "--overwrite" in r.stderr
+    assert run(["run", str(f), "--out", str(out), "--overwrite", "--quiet"], tmp_path).returncode == 0
+
+
+def _hc_without_mu_from_printed_L1(phi, e):
+    """Independent of our term registry: eq. Qmat typed out with μ = 0."""
+    def L1(H):
+        s = sb.USF(phi, e, H)
+        k, h, p0 = np.pi, H**-2.0, s.phi
+        return np.array([
+            [0, 0, -k * p0, 0],
+            [-k * s.eta_phi * h / p0, -k**2 * s.eta * h / p0, -1, -k * s.eta_T * h / p0],
+            [k * s.p_phi * h / p0, 0, -k**2 * (s.lam + 2 * s.eta) * h / p0, k * s.p_T * h / p0],
+            [(s.eta_phi - s.D0_phi) / p0, 2 * k * s.eta / p0, -k * (s.p + s.D1) / p0,
+             (-k**2 * s.kappa * h + s.eta_T - s.D0_T) / p0]])
+    return brentq(lambda H: np.max(np.linalg.eigvals(L1(H)).real), 2, 200, xtol=1e-13)
+
+
+def test_dufour_off_changes_Hc_as_dropping_mu_predicts(tmp_path):
+    scene = {"name": "nod", "model": {"effects": {"dufour": False}},
+             "parameters": {"phi": 0.5, "e": 0.6, "H": 20},
+             "analyses": [{"neutral_curve": {"plane": "H-phi", "num": 6}}]}
+    res = run_scene(scene, tmp_path / "o")
+    cols = res.analyses[0]["results"][0]["columns"]
+    on = sb.analysis.critical.critical_width(np.array(cols["phi"]), 0.6)
+    for phi, H in list(zip(cols["phi"], cols["H"]))[:3]:
+        assert H == pytest.approx(_hc_without_mu_from_printed_L1(phi, 0.6), rel=1e-9)
+    assert np.all(np.abs(np.array(cols["H"]) - on) > 1e-3)
+
+
+@pytest.mark.parametrize("effect", sb.EFFECT_NAMES)
+def test_each_effect_changes_only_its_terms(effect):
+    from shearband_spectral.operators.terms import TERMS, INDEX
+    from shearband_spectral.operators.ultraspherical import ultraspherical_pencil
+    on, off = sb.USF(0.55, 0.7, 30), sb.USF(0.55, 0.7, 30, effects={effect: False})
+    d = sb.reduced_matrix(on, 2) - sb.reduced_matrix(off, 2)
+    touched = {(INDEX[t.equation], INDEX[t.field]) for t in TERMS if t.effect == effect}
+    assert touched
+    for i in range(4):
+        for j in range(4):
+            assert (d[i, j] != 0) == ((i, j) in touched), (effect, i, j)
+    A_on, A_off = ultraspherical_pencil(on, 16).A.toarray(), ultraspherical_pencil(off, 16).A.toarray()
+    assert np.any(A_on != A_off)
+    np.testing.assert_array_equal(ultraspherical_pencil(on, 16).B.toarray(), ultraspherical_pencil(off, 16).B.toarray())
+
+
+SWEEP = {"name": "sweep", "parameters": {"phi": {"start": 0.35, "stop": 0.75, "num": 8}, "e": 0.6,
+                                         "H": [15.0, 30.0]},
+         "analyses": [{"spectrum": {"N": 40, "n_report": 4}}, "dominant"], "output": {"formats": ["json", "csv"]}}
+
+
+def _numbers(out):
+    doc = json.loads((Path(out) / "results.json").read_text())
+    return [(r["phi"], r["H"], e["re"], e["im"]) for r in doc["analyses"][0]["results"] for e in r["eigenvalues"]] + \
+           [(r["phi"], r["H"], r["omega"]["re"]) for r in doc["analyses"][1]["results"]]
+
+
+def test_resume_after_kill_gives_identical_numbers(tmp_path):
+    f = write_scene(tmp_path / "s.yaml", SWEEP)
+    ref = tmp_path / "ref"
+    assert run(["run", str(f), "--out", str(ref), "--quiet"], tmp_path).returncode == 0
+    out = tmp_path / "o"
+    p = subprocess.Popen(BIN + ["run", str(f), "--out", str(out), "--quiet"], cwd=tmp_path, env=ENV,
+                         stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+    deadline = time.time() + 120
+    while time.time() < deadline and len(list((out / ".progress").glob("a*.json"))) < 4:
+        time.sleep(0.02)
+    p.send_signal(signal.SIGKILL)
+    p.wait()
+    partial = len(list((out / ".progress").glob("a*.json")))
+    assert 0 < partial < 32 and not (out / "results.json").exists()
+    r = run(["run", str(f), "--out", str(out)], tmp_path)
+    assert r.returncode == 0, r.stderr
+    assert "reused" in r.stdout and f"{partial} reused" in r.stdout
+    assert _numbers(out) == _numbers(ref)
+
+
+def test_sigterm_keeps_complete_files_and_resumes(tmp_path):
+    f = write_scene(tmp_path / "s.yaml", SWEEP)
+    out = tmp_path / "o"
+    p = subprocess.Popen(BIN + ["run", str(f), "--out", str(out), "--quiet"], cwd=tmp_path, env=ENV,
+                         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    deadline = time.time() + 120
+    while time.time() < deadline and len(list((out / ".progress").glob("a*.json"))) < 3:
+        time.sleep(0.02)
+    p.send_signal(signal.SIGTERM)
+    _, err = p.communicate(timeout=60)
+    assert p.returncode == 130 and "resume" in err
+    for g in (out / ".progress").glob("a*.json"):
+        json.loads(g.read_text())            # every stored file is complete
+    assert not list(out.rglob("*.tmp"))
+    assert run(["run", str(f), "--out", str(out), "--quiet"], tmp_path).returncode == 0
+
+
+def test_process_and_dask_executors_match_serial(tmp_path):
+    serial = run_scene(SWEEP, tmp_path / "serial")
+    procs = run_scene(SWEEP, tmp_path / "procs", workers=2)
+    dask = run_scene({**SWEEP, "executor": {"kind": "dask", "workers": 2}}, tmp_path / "dask")
+    assert _numbers(tmp_path / "serial") == _numbers(tmp_path / "procs") == _numbers(tmp_path / "dask")
+    assert serial.computed == procs.computed == dask.computed == 32
