@@ -16,6 +16,15 @@ from .operators.reduced import (
 from .solvers import Spectrum, solve, CrossCheckWarning
 from .analysis.onset import onset_density
 from .analysis.dominant import dominant, DominantMode, accumulation_point, minimum_N
+from .analysis.critical import critical_width, onset_width, onset_restitution, criterion_xi
+from .analysis.neutral import neutral_curve, NeutralCurve
+from .analysis.maps import growth_rate_map, GrowthRateMap
+
+
+def run_scene(source, out=None, **kwargs):
+    """Do what ``shearband run`` does and return the results (see scenes.runner.run_scene)."""
+    from .scenes.runner import run_scene as _run
+    return _run(source, out, **kwargs)
 
 __all__ = [
     "GDL", "GDLCoefficients", "USF", "Effects", "EFFECT_NAMES", "PairCorrelation", "cumulant",
@@ -23,4 +32,6 @@ __all__ = [
     "dispersion_coefficients", "dispersion_parts", "asymptotic_eigenvalues",
     "eigenvalues_at_wavenumber", "homogeneous_modes", "Spectrum", "solve", "CrossCheckWarning",
     "onset_density", "dominant", "DominantMode", "accumulation_point", "minimum_N",
+    "critical_width", "onset_width", "onset_restitution", "criterion_xi", "neutral_curve", "NeutralCurve",
+    "growth_rate_map", "GrowthRateMap", "run_scene",
 ]
