@@ -9,7 +9,7 @@ setup:
 	@bash scripts/setup.sh
 
 run: setup
-	@$(VENV)/bin/shearband run
+	@$(VENV)/bin/shearband run --overwrite
 
 test: setup
 	@$(VENV)/bin/python -m pytest -q
