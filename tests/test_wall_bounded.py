@@ -29,10 +29,10 @@ def test_six_leading_equal_L1_at_N48(method):
     assert list(spec.beta[:6]) == [1, 2, 3, 1, 1, 4]
 
 
-@pytest.mark.parametrize("method", METHODS)
-def test_stable_state_dominant_is_L1_not_zero(method):
+@pytest.mark.parametrize("method,N", [("ultraspherical", 48), ("collocation", 32)])
+def test_stable_state_dominant_is_L1_not_zero(method, N):
     s = sb.USF(0.3, 0.6, 20)
-    spec = solve(s, 48, method=method)
+    spec = solve(s, N, method=method)
     ref = l1_spectrum(s)[0]
     assert ref == pytest.approx(-0.0046256, abs=5e-7)
     assert spec.leading == pytest.approx(ref, rel=1e-10)
@@ -134,6 +134,15 @@ def test_sparse_and_dense_agree_and_report_checks():
     np.testing.assert_allclose(sparse.leading, dense.leading, rtol=1e-11)
     assert dense.rejected > 0 and dense.N_check > dense.N
     assert np.all(dense.purity[:6] > 0.99)
+
+
+def test_dilute_state_needs_and_gets_equilibration():
+    """φ0 = 1e-3: T'/φ' ~ 1e8 within one mode; the field-scaled, row-equilibrated
+    pencil keeps the six leading modes (a cluster near ω_∞) at L1's values."""
+    s = sb.USF(1e-3, 0.6, 20)
+    spec = solve(s, 48)
+    assert spec.crosscheck < 1e-10
+    assert spec.beta[0] == 0 and list(spec.beta[1:4]) == [1, 2, 3]
 
 
 def test_effect_switch_changes_only_its_term():

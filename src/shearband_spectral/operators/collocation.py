@@ -97,4 +97,5 @@ def collocation_pencil(state, N: int) -> Pencil:
             out[f] = K @ (prolong[f] @ parts[f])
         return out
 
-    return Pencil("collocation", N, A, sp.identity(A.shape[0], format="csr"), sizes, evaluate)
+    return Pencil("collocation", N, A, sp.identity(A.shape[0], format="csr"), sizes, evaluate,
+                  field_scale={"phi": float(state.phi), "u": 1.0, "v": 1.0, "T": float(state.T0)})

@@ -33,6 +33,7 @@ class Pencil:
     B: object
     sizes: dict                  # field -> number of free unknowns
     _evaluate: Callable = field(repr=False)
+    field_scale: dict = field(default_factory=lambda: {f: 1.0 for f in FIELDS})
 
     @property
     def size(self) -> int:
@@ -48,6 +49,12 @@ class Pencil:
             out[f] = slice(start, start + self.sizes[f])
             start += self.sizes[f]
         return out
+
+    def column_scale(self) -> np.ndarray:
+        """Per-unknown scale: the natural size of its field (φ0 for φ', T0 for
+        T', 1 for u', v').  In a dilute gas T'/φ' ~ 1e8 for the same mode and
+        an unscaled pencil loses ~5 digits to it (docs/robustness.md)."""
+        return np.concatenate([np.full(self.sizes[f], float(self.field_scale[f])) for f in FIELDS])
 
     def evaluate(self, z: np.ndarray, y) -> dict:
         """Fields (φ', u', v', T') at points ``y`` for eigenvector(s) ``z``

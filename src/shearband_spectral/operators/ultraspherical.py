@@ -87,4 +87,5 @@ def ultraspherical_pencil(state, N: int) -> Pencil:
         x = 2.0 * yq
         return {f: C.chebval(x, lift[f] @ parts[f]).T.reshape(len(yq), -1) for f in FIELDS}
 
-    return Pencil("ultraspherical", N, A, B, sizes, evaluate)
+    return Pencil("ultraspherical", N, A, B, sizes, evaluate,
+                  field_scale={"phi": float(state.phi), "u": 1.0, "v": 1.0, "T": float(state.T0)})
