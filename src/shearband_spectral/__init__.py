@@ -13,7 +13,7 @@ from .operators.reduced import (
     reduced_matrix, reduced_eigenvalues, dispersion_coefficients, dispersion_parts,
     asymptotic_eigenvalues, eigenvalues_at_wavenumber, homogeneous_modes,
 )
-from .solvers import Spectrum, solve, CrossCheckWarning
+from .solvers import Spectrum, solve, mode_eigenvalues, CrossCheckWarning
 from .analysis.onset import onset_density
 from .analysis.dominant import dominant, DominantMode, accumulation_point, minimum_N
 from .analysis.critical import critical_width, onset_width, onset_restitution, criterion_xi
@@ -30,7 +30,7 @@ __all__ = [
     "GDL", "GDLCoefficients", "USF", "Effects", "EFFECT_NAMES", "PairCorrelation", "cumulant",
     "starred_quantities", "friction_coefficient", "reduced_matrix", "reduced_eigenvalues",
     "dispersion_coefficients", "dispersion_parts", "asymptotic_eigenvalues",
-    "eigenvalues_at_wavenumber", "homogeneous_modes", "Spectrum", "solve", "CrossCheckWarning",
+    "eigenvalues_at_wavenumber", "homogeneous_modes", "Spectrum", "solve", "mode_eigenvalues", "CrossCheckWarning",
     "onset_density", "dominant", "DominantMode", "accumulation_point", "minimum_N",
     "critical_width", "onset_width", "onset_restitution", "criterion_xi", "neutral_curve", "NeutralCurve",
     "growth_rate_map", "GrowthRateMap", "run_scene",

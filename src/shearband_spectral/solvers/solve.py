@@ -59,7 +59,7 @@ def _check_state(state):
 def _eigs(method, state, N, k, sigma):
     if method in DEDALUS_METHODS:
         from ..operators.dedalus_form import dedalus_eigs  # imports Dedalus lazily
-        return dedalus_eigs(state, N, k=k, sigma=sigma, sparse=(method == "dedalus-sparse"))
+        return dedalus_eigs(state, N, k=k, sigma=sigma, sparse=(method == "dedalus-sparse" or k is not None))
     pencil = BUILDERS[method](state, N)
     lam, Z = dense_eigs(pencil, sigma) if k is None else sparse_eigs(pencil, k, sigma)
     return pencil, lam, Z
@@ -108,7 +108,8 @@ def solve(state, N: int = 64, method: str = "ultraspherical", k: int | None = No
     if k is not None:
         k = positive_int("k", k, minimum=1)
     scale = rate_scale(state)
-    floor = 1e-6 * scale
+    floor = 1e-6 * scale          # |ω| below this is judged absolutely in the cross-check
+    drift_floor = 1e-3 * scale    # ... and below this in the resolution check
     # The shift must not sit on an eigenvalue: an LU singular to round-off
     # (e.g. a target equal to the exact dominant ω, or σ = 0 on the neutral
     # curve) ruins the neighbouring modes.  Default: a little to the unstable
@@ -123,7 +124,7 @@ def solve(state, N: int = 64, method: str = "ultraspherical", k: int | None = No
     order = np.lexsort((-lam.imag, -lam.real))
     lam, Z = lam[order], Z[:, order]
     mu = mu[np.lexsort((-mu.imag, -mu.real))]
-    _, near = drift_ratios(lam, mu, floor)
+    _, near = drift_ratios(lam, mu, drift_floor)
     keep = near <= resolution_tol
     rejected = int(np.count_nonzero(~keep))
     lam, Z, near = lam[keep], Z[:, keep], near[keep]
@@ -138,16 +139,36 @@ def solve(state, N: int = 64, method: str = "ultraspherical", k: int | None = No
     ref = reference_eigenvalues(state, lam, beta)
     rel = np.abs(lam - ref) / np.maximum(np.abs(ref), floor)
     worst = float(rel[:n_check].max()) if lam.size else np.inf
-    ok = bool(worst <= crosscheck_tol)
+    missing = _missing_leading(state, lam, N, floor) if k is None else 0
+    ok = bool(worst <= crosscheck_tol and missing == 0)
     if not ok:
-        warnings.warn(f"{method} solve of {state!r} at N={N}: leading modes differ from L1 by {worst:.3g} "
-                      f"(> {crosscheck_tol:g}); treat these eigenvalues with care", CrossCheckWarning,
-                      stacklevel=2)
+        why = (f"leading modes differ from L1 by {worst:.3g} (> {crosscheck_tol:g})" if worst > crosscheck_tol
+               else f"{missing} L1 mode(s) less stable than the reported leading one were not resolved")
+        warnings.warn(f"{method} solve of {state!r} at N={N}: {why}; treat these eigenvalues with care",
+                      CrossCheckWarning, stacklevel=2)
     scale_vec = _normalisation(pencil, Z)
     return Spectrum(state=state, method=method, N=N, N_check=N2, eigenvalues=lam, beta=beta, purity=purity,
                     reference=ref, relative_difference=rel, crosscheck=worst, crosscheck_ok=ok,
-                    crosscheck_tol=crosscheck_tol, rejected=rejected, drift=near, target=sigma, k=k,
+                    crosscheck_tol=crosscheck_tol, rejected=rejected, drift=near, target=sigma, k=k, missing=missing,
                     _vectors=Z, _pencil=pencil, _scale=scale_vec)
+
+
+def _missing_leading(state, lam, N, floor) -> int:
+    """How many L1 eigenvalues (β = 0..N/3, the resolvable range) are less
+    stable than the reported leading one but absent from the spectrum: a
+    rejected or lost near-neutral mode must never leave a more stable mode
+    posing as the dominant one."""
+    if lam.size == 0:
+        return 1
+    from ..operators.reduced import eigenvalues_at_wavenumber
+    betas = np.arange(1, max(2, N // 3) + 1)
+    ref = eigenvalues_at_wavenumber(state, np.pi * betas / float(state.H)).ravel()
+    ref = np.concatenate([ref, homogeneous_modes(state)[-1:]])
+    above = ref[ref.real > lam[0].real + floor]
+    if above.size == 0:
+        return 0
+    dist = np.min(np.abs(above[:, None] - lam[None, :]), axis=1)
+    return int(np.count_nonzero(dist > 1e-6 * np.maximum(np.abs(above), floor)))
 
 
 def _normalisation(pencil, Z):
@@ -162,3 +183,21 @@ def _normalisation(pencil, Z):
     wall = pencil.evaluate(Z, [-0.5])
     use_phi = size["phi"] >= 1e-8 * total
     return np.where(use_phi, wall["phi"][0], wall["T"][0])
+
+
+def mode_eigenvalues(state, beta: int, N: int | None = None, method: str = "ultraspherical", **kw):
+    """The wall-bounded eigenvalues identified as mode ``beta`` (up to four),
+    computed near L1's eigenvalues of that β with a sparse shift-invert solve.
+
+    N defaults to the minimum that resolves β; a smaller N is an error naming it."""
+    from ..analysis.dominant import minimum_N
+    beta = positive_int("beta", beta, minimum=1)
+    need = minimum_N(beta)
+    if N is None:
+        N = need
+    elif N < need:
+        raise ValueError(f"N={N} is too small for mode beta={beta}: the minimum is N={need}")
+    ref = reduced_eigenvalues(state, beta)
+    target = ref[0].real
+    spec = solve(state, N, method=method, k=kw.pop("k", 12), target=target, **kw)
+    return spec.eigenvalues[spec.beta == beta], spec

@@ -28,7 +28,11 @@ class Spectrum:
     crosscheck : float
         Worst ``relative_difference`` over the ``n_check`` leading modes.
     crosscheck_ok : bool
-        ``crosscheck <= crosscheck_tol``; a warning was issued otherwise.
+        ``crosscheck <= crosscheck_tol`` and no less stable L1 mode missing
+        (``missing == 0``); a ``CrossCheckWarning`` was issued otherwise.
+    missing : int
+        L1 eigenvalues (resolvable β) less stable than ``eigenvalues[0]`` that
+        the solve did not report (dense solves only; 0 for k-mode solves).
     rejected : int
         Eigenvalues discarded: not converged between N and N_check (resolution
         check), or an eigenfunction that is no clean single-β shape.
@@ -52,6 +56,7 @@ class Spectrum:
     drift: np.ndarray
     target: complex
     k: int | None
+    missing: int = 0
     _vectors: np.ndarray = field(repr=False, default=None)
     _pencil: object = field(repr=False, default=None)
     _scale: np.ndarray = field(repr=False, default=None)
@@ -92,4 +97,5 @@ class Spectrum:
                             for w, b in zip(self.eigenvalues, self.beta)],
             "crosscheck": float(self.crosscheck), "crosscheck_ok": bool(self.crosscheck_ok),
             "crosscheck_tol": float(self.crosscheck_tol), "rejected": int(self.rejected),
+            "missing": int(self.missing),
         }
