@@ -56,3 +56,46 @@ def test_coefficients_allow_elastic_limit_but_usf_does_not():
 def test_outside_the_variant_domain_is_an_error_not_a_number():
     with pytest.raises(ValueError, match="kinetic.*f2"):
         sb.USF(0.8, 0.0, 20, sb.GDL("kinetic"))
+
+
+@pytest.mark.parametrize("kw,words", [
+    (dict(N=3), ["N", "3", ">= 8"]),
+    (dict(N=-4), ["N", "-4"]),
+    (dict(N="64"), ["N", "'64'"]),
+    (dict(N=40.5), ["N", "40.5"]),
+    (dict(N=32, N_check=20), ["N_check", "exceed"]),
+    (dict(N=32, k=0), ["k", "0"]),
+    (dict(N=32, method="spectral"), ["method", "spectral", "ultraspherical"]),
+])
+def test_solve_rejects(kw, words):
+    with pytest.raises(ValueError) as err:
+        sb.solve(sb.USF(0.5, 0.6, 20), **kw)
+    for w in words:
+        assert w in str(err.value), (w, str(err.value))
+
+
+def test_solve_needs_a_single_usf():
+    with pytest.raises(ValueError, match="USF"):
+        sb.solve((0.5, 0.6, 20), 32)
+    with pytest.raises(ValueError, match="single state"):
+        sb.solve(sb.USF([0.5, 0.6], 0.6, 20), 32)
+
+
+def test_N_too_small_for_beta_gives_minimum():
+    with pytest.raises(ValueError, match=r"too small for mode beta=200: the minimum is N=524"):
+        sb.mode_eigenvalues(sb.USF(0.5, 0.6, 20), 200, N=128)
+    with pytest.raises(ValueError, match=r"the minimum is N="):
+        sb.dominant(sb.USF(0.6, 0.9, 1e4), method="ultraspherical", N=64)
+
+
+def test_map_and_curve_inputs_checked():
+    with pytest.raises(ValueError, match="exactly two"):
+        sb.growth_rate_map([0.3, 0.5], 0.6, 20.0)
+    with pytest.raises(ValueError, match="plane"):
+        sb.neutral_curve("phi-H", {"e": 0.6})
+    with pytest.raises(ValueError, match="fixed"):
+        sb.neutral_curve("H-phi", {"phi": 0.6})
+    with pytest.raises(ValueError, match="e"):
+        sb.onset_density(1.0)
+    with pytest.raises(ValueError, match="H"):
+        sb.onset_restitution(-2.0)

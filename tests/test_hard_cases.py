@@ -1,0 +1,13 @@
+"""The hard-case catalogue on every solver path (docs/robustness.md)."""
+import pytest
+
+from shearband_spectral.analysis.hard_cases import CASES, PATHS, check
+
+PARAMS = [pytest.param(c, p, id=f"{c.name}-{p}", marks=[pytest.mark.dedalus] if p == "dedalus" else [])
+          for c in CASES for p in PATHS if p in c.tolerance]
+
+
+@pytest.mark.parametrize("case,path", PARAMS)
+def test_hard_case(case, path):
+    r = check(case, path)
+    assert r["ok"], r
