@@ -53,14 +53,18 @@ def _summary(res) -> str:
         if t == "dominant":
             for x in r[:5]:
                 beta = "sup (q->inf)" if x["beta"] is None else x["beta"]
+                check = "" if "crosscheck" not in x else (
+                    f"  ({x['method']}, N={x['N']}: crosscheck vs L1 {x['crosscheck']:.1e}"
+                    + ("" if x["crosscheck_ok"] else " — NOT within tolerance") + ")")
                 lines.append(f"  dominant  phi={x['phi']:g} e={x['e']:g} H={x['H']:g}: "
-                             f"omega_d = {x['omega']['re']:.10g}{x['omega']['im']:+.3g}i  beta={beta}")
+                             f"omega_d = {x['omega']['re']:.10g}{x['omega']['im']:+.3g}i  beta={beta}{check}")
         elif t == "spectrum":
             for x in r[:3]:
                 ev = x["eigenvalues"][0]
                 lines.append(f"  spectrum  phi={x['phi']:g} e={x['e']:g} H={x['H']:g} ({x['method']}, N={x['N']}): "
                              f"leading {ev['re']:.10g}{ev['im']:+.3g}i beta={ev['beta']}; crosscheck vs L1 "
-                             f"{x['crosscheck']:.1e}; rejected {x['rejected']}")
+                             f"{x['crosscheck']:.1e}" + ("" if x["crosscheck_ok"] else " — NOT within tolerance")
+                             + f"; rejected {x['rejected']}")
         elif t == "onset":
             for x in r["by_e"][:5]:
                 lines.append(f"  onset     e={x['e']:g}: phi_onset = {x['phi_onset']:.6f}, "

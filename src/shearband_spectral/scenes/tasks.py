@@ -42,11 +42,15 @@ def spectrum_task(model, phi, e, H, method, N, k, target, n_report):
 
 
 def dominant_task(model, phi, e, H, method, N):
-    d = dominant(_state(model, phi, e, H), method=method, N=N)
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always", CrossCheckWarning)
+        d = dominant(_state(model, phi, e, H), method=method, N=N)
     out = {"phi": phi, "e": e, "H": H, "omega": _c(d.omega), "beta": d.beta,
-           "at_accumulation_point": d.at_accumulation_point, "method": d.method}
+           "at_accumulation_point": d.at_accumulation_point, "method": d.method,
+           "warnings": [str(w.message) for w in caught]}
     if d.spectrum is not None:
-        out.update(crosscheck=d.spectrum.crosscheck, N=d.spectrum.N, rejected=d.spectrum.rejected)
+        out.update(crosscheck=d.spectrum.crosscheck, crosscheck_ok=d.spectrum.crosscheck_ok, N=d.spectrum.N,
+                   rejected=d.spectrum.rejected, missing=d.spectrum.missing)
     return out
 
 
