@@ -177,3 +177,38 @@ def test_process_and_dask_executors_match_serial(tmp_path):
     dask = run_scene({**SWEEP, "executor": {"kind": "dask", "workers": 2}}, tmp_path / "dask")
     assert _numbers(tmp_path / "serial") == _numbers(tmp_path / "procs") == _numbers(tmp_path / "dask")
     assert serial.computed == procs.computed == dask.computed == 32
+
+
+def test_no_progress_bar_when_stderr_is_not_a_terminal(tmp_path):
+    f = write_scene(tmp_path / "s.yaml", SWEEP)
+    r = run(["run", str(f), "--out", str(tmp_path / "o")], tmp_path)
+    assert r.returncode == 0
+    assert "%|" not in r.stderr and "task/s" not in r.stderr, r.stderr
+
+
+def test_progress_bar_on_a_terminal(tmp_path):
+    """Through a pseudo-terminal the same sweep shows tqdm's bar on stderr."""
+    import pty
+    f = write_scene(tmp_path / "s.yaml", {**SWEEP, "parameters": {**SWEEP["parameters"],
+                                          "phi": {"start": 0.35, "stop": 0.75, "num": 40}}})
+    import fcntl
+    import struct
+    import termios
+    master, slave = pty.openpty()
+    # a new pty is 0 columns wide, where tqdm draws nothing; give it a size
+    fcntl.ioctl(slave, termios.TIOCSWINSZ, struct.pack("HHHH", 24, 100, 0, 0))
+    p = subprocess.Popen(BIN + ["run", str(f), "--out", str(tmp_path / "o")], cwd=tmp_path, env=ENV,
+                         stdout=subprocess.DEVNULL, stderr=slave)
+    os.close(slave)
+    chunks = []
+    while True:
+        try:
+            data = os.read(master, 4096)
+        except OSError:
+            break
+        if not data:
+            break
+        chunks.append(data)
+    p.wait(timeout=300)
+    assert p.returncode == 0
+    assert b"task" in b"".join(chunks)
