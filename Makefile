@@ -16,3 +16,4 @@ test: setup
 
 bench: setup
 	@$(VENV)/bin/python benchmarks/run.py
+	@$(VENV)/bin/python scripts/splice_readme.py
