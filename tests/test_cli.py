@@ -212,3 +212,28 @@ def test_progress_bar_on_a_terminal(tmp_path):
     p.wait(timeout=300)
     assert p.returncode == 0
     assert b"task" in b"".join(chunks)
+
+
+def test_simulate_analysis_through_a_scene(tmp_path):
+    scene = {"name": "sim", "parameters": {"phi": 0.3, "e": 0.6, "H": 20},
+             "analyses": [{"simulate": {"t_end": 600, "dt": 10, "N": 32, "init": {"mode": 1, "amplitude": 1e-4}}}],
+             "output": {"formats": ["json", "csv"]}}
+    res = run_scene(scene, tmp_path / "o")
+    r = res.analyses[0]["results"][0]
+    assert r["status"] == "completed"
+    assert r["checks"]["mass"]["ok"] and r["checks"]["growth"]["ok"]
+    assert r["checks"]["growth"]["measured"] < 0   # a stable state decays
+    assert (tmp_path / "o" / "00_simulate_0" / "timeseries.csv").exists()
+
+
+@pytest.mark.parametrize("opts,words", [
+    ({"t_end": 10, "dt": 20}, ["dt=20", "t_end=10"]),
+    ({"t_end": 10, "dt": 1, "N": 33}, ["N=33", "even"]),
+    ({"dt": 1}, ["t_end", "Field required"]),
+])
+def test_simulate_options_checked(tmp_path, opts, words):
+    f = write_scene(tmp_path / "s.yaml", {**BASE, "analyses": [{"simulate": opts}]})
+    r = run(["validate", str(f)], tmp_path)
+    assert r.returncode == 2
+    for w in words:
+        assert w in r.stderr, r.stderr

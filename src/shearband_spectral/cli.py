@@ -77,6 +77,13 @@ def _summary(res) -> str:
             for c in r:
                 lines.append(f"  neutral   {c['plane']} at {c['fixed']}: {len(c['columns'][c['parameter']])} points, "
                              f"closed form vs eigenvalue path {c['crosscheck']:.1e}")
+        elif t == "simulate":
+            for x in r:
+                g = x["checks"].get("growth", {})
+                grow = (f"linear growth {g['measured']:.6g} vs eigenvalue {g['eigenvalue']['re']:.6g} "
+                        f"({g['relative_error']:.1e})") if g.get("measured") is not None else "no linear fit"
+                lines.append(f"  simulate  phi={x['phi']:g} e={x['e']:g} H={x['H']:g}: {x['status']}; {grow}; "
+                             f"mass error {x['checks']['mass']['max_relative_error']:.1e}; files in {x['dir']}")
         elif t == "figure":
             lines.append(f"  figure    {r[0]['name']}: {json.dumps(r[0]['meta'], default=str)[:200]}")
     return "\n".join(lines)

@@ -109,6 +109,12 @@ def _plan(scene: Scene, model: dict, out: Path):
                     for N in o.N:
                         jobs.append((f"p{j:04d}-{m}-N{N:05d}", ("convergence_task", dict(model=model, phi=p, e=e, H=H,
                                      method=m, N=N, k=o.k))))
+        elif kind == "simulate":
+            opts = {"t_end": o.t_end, "dt": o.dt, "N": o.N, "init": o.init_mapping(), "seed": o.seed,
+                    "snapshot_every": o.snapshot_every, "checkpoint_every": o.checkpoint_every}
+            for j, (p, e, H) in enumerate(_points(params)):
+                jobs.append((f"s{j:04d}", ("simulate_task", dict(model=model, phi=p, e=e, H=H, options=opts,
+                             out_dir=str(out / f"{ai:02d}_simulate_{j}"), formats=scene.output.formats))))
         elif kind == "figure":
             jobs.append(("fig", ("figure_task", dict(model=model, name=o.name, quick=o.quick, out_dir=str(out),
                                                      formats=scene.output.formats))))
@@ -204,6 +210,11 @@ def run_scene(source, out=None, *, workers: int | None = None, overwrite: bool =
     fmt = scene.output.formats
     for ai, entry in enumerate(results.analyses):
         results.files += plots.write_outputs(ai, entry, out, fmt)
+        if entry["type"] in ("simulate", "figure"):
+            for part in entry["results"]:
+                files = part.get("files", [])
+                results.files += [str(f) for v in (files.values() if isinstance(files, dict) else [files])
+                                  for f in (v if isinstance(v, list) else [v])]
     doc = {"shearband_spectral_version": __version__, "scene": resolved, "analyses": results.analyses}
     write_json(out / "results.json", doc)
     results.files.append(str(out / "results.json"))

@@ -152,8 +152,38 @@ class FigureSpec(_Strict):
     quick: bool = False
 
 
-class SimulateSpec(_Strict):
-    model_config = ConfigDict(extra="allow")
+class SimulateInit(_Strict):
+    kind: Literal["mode", "noise"] = "mode"
+    mode: Annotated[int, Field(ge=1)] | None = None
+    index: Annotated[int, Field(ge=0)] | None = None
+    amplitude: Annotated[float, Field(gt=0, allow_inf_nan=False)] = 1e-4
+    n_modes: Annotated[int, Field(ge=1, le=64)] | None = None
+
+
+class SimulateSpec(_Analysis):
+    t_end: Annotated[float, Field(gt=0, allow_inf_nan=False)]
+    dt: Annotated[float, Field(gt=0, allow_inf_nan=False)]
+    N: GridN = 64
+    init: SimulateInit = SimulateInit()
+    seed: Annotated[int, Field(ge=0)] = 0
+    snapshot_every: Annotated[float, Field(gt=0, allow_inf_nan=False)] | None = None
+    checkpoint_every: Annotated[float, Field(gt=0, allow_inf_nan=False)] | None = None
+
+    @model_validator(mode="after")
+    def _steps(self):
+        if self.dt > self.t_end:
+            raise ValueError(f"dt={self.dt} must not exceed t_end={self.t_end}")
+        if self.N % 2:
+            raise ValueError(f"N={self.N} must be even for the simulation grid")
+        return self
+
+    def init_mapping(self) -> dict:
+        i = self.init
+        if i.kind == "noise":
+            return {"kind": "noise", "amplitude": i.amplitude, **({"n_modes": i.n_modes} if i.n_modes else {})}
+        if i.index is not None:
+            return {"index": i.index, "amplitude": i.amplitude}
+        return {"mode": i.mode or 1, "amplitude": i.amplitude}
 
 
 ANALYSES = {
@@ -179,8 +209,6 @@ class AnalysisEntry(_Strict):
                              f"got {raw!r}; allowed names: {sorted(ANALYSES)}")
         if kind not in ANALYSES:
             raise SceneError(f"{where}: unknown analysis {kind!r}; allowed: {sorted(ANALYSES)}")
-        if kind == "simulate":
-            raise SceneError(f"{where}.simulate: not available yet (the simulation issue has not landed)")
         if not isinstance(opts, dict):
             raise SceneError(f"{where}.{kind}: options must be a mapping, got {opts!r}")
         return cls(kind=kind, options=_validate(ANALYSES[kind], opts, f"{where}.{kind}"))

@@ -163,7 +163,19 @@ def figure_task(model, name, quick, out_dir, formats):
     return {"name": name, "meta": data.meta, "files": files}
 
 
-TASKS = {f.__name__: f for f in (spectrum_task, dominant_task, map_row_task, wall_check_task, neutral_task,
+def simulate_task(model, phi, e, H, options, out_dir, formats):
+    """One nonlinear run (``analysis.simulation.simulate``) in its own
+    directory; an interrupted run resumes from its checkpoint there."""
+    from ..analysis.simulation import simulate
+    o = dict(options)
+    res = simulate(_state(model, phi, e, H), o["t_end"], o["dt"], N=o["N"], init=o["init"], seed=o["seed"],
+                   snapshot_every=o.get("snapshot_every"), checkpoint_every=o.get("checkpoint_every"),
+                   out=out_dir, formats=[f for f in formats if f in ("json", "csv", "png", "netcdf")] + ["hdf5"],
+                   quiet=True)
+    return {"phi": phi, "e": e, "H": H, "dir": out_dir, **res.summary()}
+
+
+TASKS = {f.__name__: f for f in (simulate_task, spectrum_task, dominant_task, map_row_task, wall_check_task, neutral_task,
                                  onset_e_task, onset_H_task, eigenfunction_task, friction_task,
                                  convergence_task, figure_task)}
 
