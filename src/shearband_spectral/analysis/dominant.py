@@ -12,12 +12,11 @@ limit and is not attained: we report ω_∞ and flag it.
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
-
 import numpy as np
 
 from ..operators.reduced import dispersion_parts, eigenvalues_at_wavenumber
 from ..physics.base_state import USF
+from ..solvers.solve import minimum_N
 
 Q_MAX = 50.0          # inverse particle diameters: far beyond any continuum scale
 
@@ -114,12 +113,6 @@ def dominant_brute_force(state, q_max: float = Q_MAX) -> DominantMode:
     wl = least_stable(state, betas)
     i = int(np.argmax(wl.real))
     return DominantMode(complex(wl[i]), int(betas[i]), False)
-
-
-def minimum_N(beta: int) -> int:
-    """Smallest Chebyshev degree that resolves mode β to near round-off
-    (about 2.5 points per half-wavelength beyond a base of 24)."""
-    return int(np.ceil(24 + 2.5 * beta))
 
 
 def dominant(state, method: str = "analytic", N: int | None = None, **solve_kw) -> DominantMode:

@@ -18,7 +18,7 @@ import numpy as np
 
 from ..operators.reduced import reduced_eigenvalues
 from ..physics.base_state import USF
-from ..solvers.solve import CrossCheckWarning, mode_eigenvalues, rate_scale, solve
+from ..solvers.solve import CrossCheckWarning, mode_eigenvalues, rate_scale
 from .critical import critical_width
 from .dominant import dominant
 

@@ -11,7 +11,6 @@ from dataclasses import dataclass
 import numpy as np
 
 from .._validation import real_array
-from ..physics.base_state import USF
 from ..physics.gdl import GDL
 from .dominant import dominant_over_widths as _dominant_over_widths
 

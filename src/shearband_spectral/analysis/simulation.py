@@ -165,15 +165,14 @@ import io
 import json
 import logging
 import math
-import os
 import sys
-import tempfile
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 
+from .._io import atomic_write_bytes, atomic_write_with
 from .._validation import positive_int, real_array
 from ..discretization.chebyshev import (barycentric_matrix, chebyshev_nodes, clenshaw_curtis_weights,
                                         differentiation_matrices, interior_barycentric_weights)
@@ -894,7 +893,6 @@ def _fingerprint(state, N, init, seed, dt, rtol, atol, m_snap, m_ckpt, n_modes, 
 
 
 def _atomic_bytes(path: Path, data: bytes):
-    from ..scenes.outputs import atomic_write_bytes
     return atomic_write_bytes(path, data)
 
 
@@ -1214,28 +1212,11 @@ def simulate(state: USF, t_end: float, dt: float, N: int = 64, init=None, *, see
 
 # --------------------------------------------------------------------------- outputs
 
-def _atomic_file(path: Path, writer):
-    """Call writer(tmp_path), then move the file into place atomically."""
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
-    os.close(fd)
-    try:
-        writer(tmp)
-        with open(tmp, "rb") as fh:
-            os.fsync(fh.fileno())
-        os.replace(tmp, path)
-    except BaseException:
-        try:
-            os.unlink(tmp)
-        except FileNotFoundError:
-            pass
-        raise
-    return path
 
 
 def write_outputs(result: SimulationResult, out, formats=DEFAULT_FORMATS) -> dict:
     """Write the result's files into ``out`` (atomically); returns {kind: path}."""
-    from ..scenes.outputs import write_csv, write_json
+    from .._io import write_csv, write_json
     out = Path(out)
     files = {}
     s = result.series
@@ -1283,7 +1264,7 @@ def _write_hdf5(result: SimulationResult, path: Path):
             g.create_dataset("y", data=result.y)
             for k in FIELD_NAMES:
                 g.create_dataset(k, data=result.final[k])
-    return _atomic_file(path, writer)
+    return atomic_write_with(path, writer)
 
 
 def _write_netcdf(result: SimulationResult, path: Path):
@@ -1307,11 +1288,11 @@ def _write_netcdf(result: SimulationResult, path: Path):
                 f.createVariable(f"final_{k}", "d", ("y",))[:] = result.final[k]
         finally:
             f.close()
-    return _atomic_file(path, writer)
+    return atomic_write_with(path, writer)
 
 
 def _plain(obj):
-    from ..scenes.outputs import _jsonable
+    from .._io import _jsonable
     return _jsonable(obj)
 
 
@@ -1319,7 +1300,7 @@ def _plots(result: SimulationResult, out: Path) -> dict:
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    from ..scenes.outputs import save_figure
+    from .._io import save_figure
     files = {}
     s = result.state
     title = f"φ0={float(s.phi):g}, e={float(s.e):g}, H={float(s.H):g}"

@@ -76,7 +76,7 @@ def _full(phi, e, pair):
     """f_i of eq. finGDL, written as printed (not as a sum of parts, so that
     the decomposition finGDL_0 + finGDL_d is an independent identity)."""
     s = starred_quantities(phi, e, pair)
-    c, G, chi = s["c"], s["G"], s["chi"]
+    c, G = s["c"], s["G"]
     f1 = phi * (1 + (1 + e) * G)
     f3 = (1 + e) * (1 - c / 32) * phi * G / SQRT_PI
     f2 = (SQRT_PI / 8 * (1 - 0.25 * (1 + e) * (1 - 3 * e) * G) * (1 + 0.5 * (1 + e) * G)

@@ -1,14 +1,11 @@
 """Tables and plots of each analysis (CSV, PNG, optional NetCDF), written atomically."""
 from __future__ import annotations
 
-import io
-import os
-import tempfile
 from pathlib import Path
 
 import numpy as np
 
-from .outputs import atomic_write_bytes, save_figure, write_csv
+from .outputs import atomic_write_with, save_figure, write_csv
 
 
 def _plt():
@@ -106,10 +103,8 @@ def _map(stem, res, formats):
 def _netcdf(path, a0, x, a1, y, variables):
     """NetCDF-3 through scipy.io (no extra dependency), atomically."""
     from scipy.io import netcdf_file
-    path = Path(path)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
-    os.close(fd)
-    try:
+
+    def write(tmp):
         with netcdf_file(tmp, "w") as nc:
             nc.createDimension(a0, x.size)
             nc.createDimension(a1, y.size)
@@ -119,11 +114,7 @@ def _netcdf(path, a0, x, a1, y, variables):
             for name, vals in variables.items():
                 v = nc.createVariable(name, "i" if vals.dtype.kind == "i" else "d", (a0, a1))
                 v[:] = vals
-        os.replace(tmp, path)
-    finally:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-    return path
+    return atomic_write_with(path, write)
 
 
 def _neutral(stem, res, formats):

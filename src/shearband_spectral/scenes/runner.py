@@ -12,7 +12,6 @@ from __future__ import annotations
 import hashlib
 import itertools
 import json
-import os
 import shutil
 import signal
 import sys
@@ -24,7 +23,7 @@ import numpy as np
 from .. import __version__
 from . import plots
 from .executors import execute
-from .outputs import write_csv, write_json
+from .outputs import write_json
 from .schema import Scene, SceneError, load_scene
 
 SHIPPED = Path(__file__).with_name("shipped")

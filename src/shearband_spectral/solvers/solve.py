@@ -185,12 +185,17 @@ def _normalisation(pencil, Z):
     return np.where(use_phi, wall["phi"][0], wall["T"][0])
 
 
+def minimum_N(beta: int) -> int:
+    """Smallest Chebyshev degree that resolves mode β to near round-off
+    (about 2.5 points per half-wavelength beyond a base of 24)."""
+    return int(np.ceil(24 + 2.5 * beta))
+
+
 def mode_eigenvalues(state, beta: int, N: int | None = None, method: str = "ultraspherical", **kw):
     """The wall-bounded eigenvalues identified as mode ``beta`` (up to four),
     computed near L1's eigenvalues of that β with a sparse shift-invert solve.
 
     N defaults to the minimum that resolves β; a smaller N is an error naming it."""
-    from ..analysis.dominant import minimum_N
     beta = positive_int("beta", beta, minimum=1)
     need = minimum_N(beta)
     if N is None:
