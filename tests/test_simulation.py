@@ -145,6 +145,26 @@ def test_leaving_the_domain_stops_with_a_clear_message(tmp_path):
     assert summary["status"] == "left_domain"
 
 
+def test_leaving_the_domain_mid_run_keeps_what_it_has(monkeypatch, tmp_path):
+    """The stop-and-keep plumbing, with the domain narrowed artificially to
+    φ < φ0 + 2e-4 (the real case, a band jamming at φ_c, takes ~6.9e4 time
+    units at H = 40; docs/simulation.md)."""
+    real = ChannelModel.domain_violation
+
+    def narrow(self, X):
+        phi = self.fields(X)["phi"]
+        return f"max phi = {phi.max():.6g} beyond the test limit" if phi.max() > 0.5002 else real(self, X)
+
+    monkeypatch.setattr(ChannelModel, "domain_violation", narrow)
+    r = simulate(sb.USF(*UNSTABLE), 2000.0, 20.0, N, init={"mode": 1, "amplitude": 1e-4}, quiet=True,
+                 out=tmp_path / "stop")
+    assert r.status == "left_domain" and "beyond the test limit" in r.message
+    assert 0 < r.final["t"] < 2000.0 and r.t[-1] <= r.final["t"]
+    assert np.all(r.series["phi_max"] <= 0.5002) and r.final["phi"].max() <= 0.5002
+    assert r.checks["growth"]["ok"]                                  # the linear phase before the stop is kept
+    assert json.loads((tmp_path / "stop" / "summary.json").read_text())["status"] == "left_domain"
+
+
 def test_smoothed_closure_equals_the_paper_away_from_phi_f():
     exact, smooth = sb.GDL(), SmoothedGDL(delta=0.01)
     phi = np.array([0.05, 0.3, 0.5, 0.6, 0.679, 0.701, 0.75, 0.81])
@@ -239,6 +259,24 @@ def test_result_summary_is_json(unstable_run):
     from shearband_spectral.scenes.outputs import _jsonable
     json.dumps(_jsonable(s), allow_nan=False)
     assert s["status"] == "completed" and s["N"] == N
+
+
+@pytest.mark.parametrize("name", ["simulate_past_onset", "simulate_stable"])
+def test_shipped_configs_map_onto_simulate(name):
+    """The scene option shape {t_end, dt, N, init: {mode, amplitude}} is
+    simulate's signature; run each config briefly (t_end cut to 10 dt, N to 16)."""
+    import pathlib
+    import yaml
+    scene = yaml.safe_load((pathlib.Path(__file__).parents[1] / "configs" / f"{name}.yaml").read_text())
+    (entry,) = scene["analyses"]
+    opts = dict(entry["simulate"])
+    assert set(opts) == {"t_end", "dt", "N", "init"} and set(opts["init"]) == {"mode", "amplitude"}
+    state = sb.USF(**scene["parameters"], model=sb.GDL(scene["model"]["variant"]))
+    full_omega = leading_of_beta(state, opts["init"]["mode"], opts["N"])
+    assert (full_omega.real > 0) == (name == "simulate_past_onset")
+    opts.update(t_end=10 * opts["dt"], N=16)
+    r = simulate(state, **opts, quiet=True)
+    assert r.status == "completed" and r.mass_error < 1e-10
 
 
 def test_no_dedalus_needed():
