@@ -6,7 +6,6 @@ out-of-domain states stop cleanly, and checkpoints resume exactly.
 None of these tests needs Dedalus (the integrator is scipy's BDF on a
 Chebyshev collocation; see the module docstring for why)."""
 import json
-import warnings
 
 import h5py
 import numpy as np
@@ -15,7 +14,6 @@ import pytest
 import shearband_spectral as sb
 from shearband_spectral.analysis.simulation import (ChannelModel, SimulationResult, SmoothedGDL, growth_fit,
                                                     linearised_operator, simulate)
-from shearband_spectral.operators.terms import active_terms
 
 N = 32          # resolves the slow β = 1 mode to ~1e-10 and keeps every run well under a second or two
 UNSTABLE = (0.5, 0.6, 20.0)      # ω = 8.87e-4 (β = 1)
