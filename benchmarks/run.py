@@ -1,19 +1,26 @@
 #!/usr/bin/env python
 """Accuracy and cost of every wall-bounded path, and of the parameter sweeps (issue 6).
 
-    python benchmarks/run.py            # full run, ~10 min on 2 cores; writes benchmarks/results/
-    python benchmarks/run.py --quick    # smoke run of a few seconds (tests/test_benchmarks_quick.py)
+    python benchmarks/run.py            # full run, ~10 min on 2 idle cores; writes benchmarks/results/
+    python benchmarks/run.py --quick    # smoke run of ~10 s (tests/test_benchmarks_quick.py)
     python benchmarks/run.py --out DIR  # results elsewhere
-    python benchmarks/run.py --report-only   # plots + summary.md again from the CSVs in --out
+    python benchmarks/run.py --sections convergence,race   # a subset (the report reads every CSV in --out)
+    python benchmarks/run.py --report-only   # plots, summary.md (and docs tables) again from the CSVs
 
-Sections (each writes its CSV; the report stage reads the CSVs back and draws
-the PNGs and ``summary.md``):
+Sections (each writes its CSV; the report stage reads the CSVs back, draws the
+PNGs, writes ``summary.md`` and, for a full run into benchmarks/results,
+refreshes the generated tables of docs/accuracy.md):
 
 convergence   relative error of the leading six eigenvalues against N for the
               six paths (ultraspherical / collocation / Dedalus, each dense and
               sparse shift-invert) on five states, with the raw and the checked
               solve time at every N; the "easy" state also gets the large-N
               cost points and the peak traced memory (``cost.csv``).
+race          every path timed again at its own first N reaching 1e-10,
+              round-robin, so that speed-ups compare solves under the same
+              machine load (the goals use these).
+shift         sparse solves with the shift moved off the dominant eigenvalue;
+              dense QZ against shift-invert (``shift.csv``, ``qz.csv``).
 issue3        the issue-3 benchmark of the default (ultraspherical) path: dense
               at N = 32..256, k = 6 sparse at N = 512..2048, time and peak
               memory (tracemalloc and the true peak RSS of a fresh process).
@@ -21,11 +28,11 @@ maps          the 300 x 300 analytic growth-rate map against a per-point loop,
               and a 20 x 20 map with the wall-bounded operator.
 
 Reference values.  The error of an eigenvalue of mode β is measured against
-the eigenvalue of the 4 x 4 L1(β) (``reference_eigenvalues`` picks the
-nearest one), polished by Newton's method in 50-digit decimal arithmetic on the
+the eigenvalue of the 4 x 4 L1(β) nearest to it (as ``reference_eigenvalues``
+picks it), polished by Newton's method in 50-digit decimal arithmetic on the
 exact (rational) characteristic polynomial of the double-precision L1 matrix:
 the double-precision ``numpy.linalg.eigvals`` value is itself off by up to
-~1e-12 relative for the slow modes (``reference.csv``), which would otherwise
+~1e-12 (5e-12 near close packing) relative for the slow modes (``reference.csv``), which would otherwise
 be the floor of every curve.
 
 Error of a solve.  Its six leading eigenvalues (dense: largest real part;
@@ -38,7 +45,7 @@ both comparisons, ``err_lead`` the same for the first mode only, so a spurious
 or a missing leading mode both count as errors.
 
 Timing.  ``time.perf_counter`` around the call; one discarded warm-up call, then
-7/5/3 repeats (warm-up below 0.02 s / 0.2 s / above); medians with min-max and
+7/5/3 repeats (warm-up below 0.02 s / 0.2 s / above; a warm-up over 2 s is kept as a repeat); medians with min-max and
 IQR.  raw = pencil assembly + factorisation + eigen-solve (``dense_eigs`` /
 ``sparse_eigs`` / ``dedalus_eigs``), checked = the full ``solve`` (second
 resolution, β identification, L1 cross-check).  Dedalus keeps its parsed
@@ -57,7 +64,6 @@ import json
 import math
 import os
 import platform
-import resource
 import subprocess
 import sys
 import time
@@ -83,7 +89,7 @@ from shearband_spectral.operators.ultraspherical import ultraspherical_pencil  #
 from shearband_spectral.scenes.outputs import atomic_write_text, save_figure, write_csv  # noqa: E402
 from shearband_spectral.solvers.eig import dense_eigs, sparse_eigs  # noqa: E402
 from shearband_spectral.solvers.identify import identify_modes  # noqa: E402
-from shearband_spectral.solvers.solve import rate_scale, reference_eigenvalues  # noqa: E402
+from shearband_spectral.solvers.solve import rate_scale  # noqa: E402
 
 HERE = Path(__file__).resolve().parent
 REPO = HERE.parent
@@ -157,7 +163,7 @@ def config(quick: bool) -> dict:
         N_dense=[12, 16, 24, 32, 48, 64, 80, 96, 128, 192, 256], N_dense_easy_only=[192],
         N_sparse=[12, 16, 24, 32, 48, 64, 80, 96, 128, 192, 256, 384, 512],
         # large-N cost points, "easy" state only
-        N_cost_sparse={"ultraspherical-sparse": [768, 1024, 1536, 2048], "dedalus-sparse": [768, 1024, 2048]},
+        N_cost_sparse={"ultraspherical-sparse": [768, 1024, 2048], "dedalus-sparse": [768, 1024, 2048]},
         # largest N with a timed checked solve (it solves at N and at 1.5 N);
         # the easy state (the cost curves) gets one more dense point
         checked_cap={"dense": 96, "dense-easy": 128, "collocation-sparse": 384, "dedalus-sparse": 512,
@@ -166,7 +172,7 @@ def config(quick: bool) -> dict:
         issue3_dense=[32, 64, 128, 256], issue3_sparse=[512, 1024, 2048], rss=rss,
         map_sizes=[50, 100, 200, 300], map_full=300, loop_subset=10, wall_sizes=[5, 10, 20], wall_reps=3,
         dpi=130, shift_states=list(STATES), shift_N=128, shift_offsets=SHIFT_OFFSETS,
-        qz_states=["easy", "large_channel", "dilute"], qz_N=[32, 64, 128], race_rounds=11,
+        qz_states=["easy", "large_channel", "dilute"], qz_N=[32, 64, 128], race_rounds=7,
     )
 
 
@@ -232,6 +238,8 @@ def measure(fn, reps=None, before=None, cold=None, warmup=True):
         out = fn()
         first = time.perf_counter() - t0
         n = reps if reps is not None else (7 if first < 0.02 else 5 if first < 0.2 else 3)
+        if first > 2.0 and cold is None:
+            warmup = False             # a call of seconds is its own warm-up: count it
         ts = [] if warmup else [first]
         for _ in range(n - (0 if warmup else 1)):
             if before is not None:
@@ -1248,6 +1256,16 @@ def tables(a: dict, m: dict | None, fig_prefix: str) -> dict:
                         if np.isfinite(_num(r['rss_peak_mb_raw'])) or np.isfinite(_num(r['rss_peak_mb_checked']))
                         else ""),
                      fmt_e(r["err_lead"])])
+    dense = [r for r in a["issue3"] if str(r["solve"]).startswith("dense")]
+    sparse = [r for r in a["issue3"] if not str(r["solve"]).startswith("dense")]
+
+    def _line(rs):
+        return ", ".join(f"{fmt_t(r['t_raw_median'])} (checked {fmt_t(r['t_checked_median'])}; peak RSS +"
+                         f"{fmt_mb(_num(r['rss_peak_mb_raw']) - _num(r['rss_baseline_mb_raw']))} MB) at N = "
+                         f"{int(r['N'])}" for r in rs)
+    T["issue3_line"] = (("Issue-3 benchmark (reported, no target; default path, easy state): dense solve "
+                         + _line(dense) + "; k = 6 iterative solve " + _line(sparse)
+                         + ". Details below.") if a["issue3"] else "")
     T["issue3"] = md_table(["solve", "N", "unknowns", "raw solve", "checked solve (N and 1.5 N)",
                             "peak traced MB raw / checked", "peak RSS increment MB raw / checked (total)",
                             "error, leading"], body)
@@ -1348,6 +1366,7 @@ def summary_md(a: dict, mach: dict, T: dict, quick: bool) -> str:
         shift_text += ("Dense solves: QZ on (A, B) (`scipy.linalg.eig(A, B)`; Dedalus: its `solve_dense`) against the "
                        "shift-invert of `solvers.eig` (error of the leading / worst of the six leading eigenvalues, "
                        f"median time):\n\n{T['qz']}\n\n")
+    ref_worst = fmt_e(max((_num(r["float_rel_error"]) for r in a["reference"]), default=np.nan))
     head = "## Accuracy and cost\n\n"
     if quick:
         head += "> **Smoke run (`--quick`)**: tiny grids, one repeat; not the published numbers.\n\n"
@@ -1360,14 +1379,14 @@ start and {mach.get('load_end', '?')} at the end (other jobs shared the machine 
 absolute times are then inflated, comparisons within one run less so).
 
 Timings are medians of repeated calls (7, 5 or 3 after one discarded warm-up, for calls under 0.02 s,
-under 0.2 s and longer; 2 after the warm-up in the QZ comparison; 3 with no warm-up for the
-wall-bounded maps) with their min–max
+under 0.2 s and longer; a warm-up of more than 2 s counts as the first of the 3; 2 after the warm-up
+in the QZ comparison; 3 with no warm-up for the wall-bounded maps) with their min–max
 range (IQR in the CSVs). *Raw* is the eigen-solve alone (assembly, factorisation, eigen-solve);
 *checked* is the full `solve` (a second resolution 1.5 N, β identification, L1 cross-check).
 Dedalus keeps its parsed problem per N but rebuilds its matrices at every timed call (a new state);
 its cold first call is in `convergence.csv` (`t_cold`). Errors are relative to the L1 eigenvalue
 of the identified β, polished to ~1e-30 (the double-precision 4×4 value is itself off by up to
-~1e-12, see below). Memory: *traced* is the peak of `tracemalloc` (everything allocated through
+{ref_worst}, see below). Memory: *traced* is the peak of `tracemalloc` (everything allocated through
 Python, numpy/scipy arrays included; SuperLU's and LAPACK's internal workspace not); *RSS* is the
 true peak resident set of a fresh process per measurement (its `VmHWM`, reset just before the solve,
 after the imports and a warm-up solve at N = 16), minus its resident set at that moment; the total
@@ -1376,6 +1395,8 @@ in brackets is the whole process (interpreter, numpy, scipy and the package ≈ 
 ### Goals
 
 {T['goals']}
+
+{T.get('issue3_line', '')}
 
 ### Time to 1e-10 on the leading eigenvalue
 
