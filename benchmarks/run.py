@@ -474,7 +474,7 @@ def run_point(path: SolvePath, name: str, state, ref: Reference, N: int, cfg: di
         if is_ded:
             row["t_cold"] = first
         lam6, Z6 = leading_six(lam, Z)
-        beta6, purity = identify_modes(modes, Z6)
+        beta6, purity, _ = identify_modes(modes, Z6)
         row.update(assess(ref, lam6, beta6, sigma if path.sparse else None))
         row["lead_re"], row["lead_im"] = float(lam6[0].real), float(lam6[0].imag)
         row["betas"] = ";".join(str(int(b)) for b in beta6)
@@ -617,7 +617,7 @@ def section_shift(cfg: dict, paths, out: Path) -> None:
                 try:
                     modes, lam, Z = raw_solver(path, state, N, sigma)()
                     lam6, Z6 = leading_six(lam, Z)
-                    beta6, _ = identify_modes(modes, Z6)
+                    beta6, _, _ = identify_modes(modes, Z6)
                     row.update(assess(ref, lam6, beta6, sigma))
                     row["betas"] = ";".join(str(int(b)) for b in beta6)
                     row["status"] = "ok"
@@ -641,7 +641,7 @@ def section_shift(cfg: dict, paths, out: Path) -> None:
                         first, ts, (modes, lam, Z) = measure(fn, 2 if cfg["reps"] is None else cfg["reps"],
                                                              dedalus_reset_matrices if family == "dedalus" else None)
                         lam6, Z6 = leading_six(lam, Z)
-                        beta6, _ = identify_modes(modes, Z6)
+                        beta6, _, _ = identify_modes(modes, Z6)
                         row.update(assess(ref, lam6, beta6, None))
                         row.update(_timing_cols("t", first, ts))
                         row["status"] = "ok"
@@ -746,7 +746,7 @@ def section_issue3(cfg: dict, out: Path) -> None:
             row["size"] = int(pencil.size)
             row.update(_timing_cols("t_raw", first, ts))
             lam6, Z6 = leading_six(lam, Z)
-            beta6, _ = identify_modes(pencil, Z6)
+            beta6, _, _ = identify_modes(pencil, Z6)
             row.update(assess(ref, lam6, beta6, sigma if sparse else None))
             first, ts, spec = measure(checked_solver(path, state, N, target), cfg["reps"])
             row.update(_timing_cols("t_checked", first, ts))

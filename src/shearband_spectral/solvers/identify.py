@@ -36,7 +36,11 @@ def _projections(N: int):
 
 
 def identify_modes(pencil, Z: np.ndarray):
-    """(β, purity) for each column of Z, β searched in 0..N."""
+    """(β, purity, fields) for each column of Z, β searched in 0..N.
+
+    ``fields`` are the eigenfunctions on the quadrature grid (ascending, its
+    first node the lower wall y = −1/2), returned so that callers need not
+    evaluate them again."""
     y, w, proj = _projections(pencil.N)
     fields = pencil.evaluate(Z, y)
     energy = np.zeros((pencil.N + 1, Z.shape[1]))
@@ -47,4 +51,4 @@ def identify_modes(pencil, Z: np.ndarray):
         total += w @ np.abs(vals) ** 2
     share = energy / np.where(total > 0, total, 1.0)
     beta = np.argmax(share, axis=0)
-    return beta.astype(int), share[beta, np.arange(Z.shape[1])]
+    return beta.astype(int), share[beta, np.arange(Z.shape[1])], fields

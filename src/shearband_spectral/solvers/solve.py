@@ -128,13 +128,13 @@ def solve(state, N: int = 64, method: str = "ultraspherical", k: int | None = No
     keep = near <= resolution_tol
     rejected = int(np.count_nonzero(~keep))
     lam, Z, near = lam[keep], Z[:, keep], near[keep]
-    beta, purity = identify_modes(pencil, Z)
-    pure = purity >= min_purity
-    rejected += int(np.count_nonzero(~pure))
-    lam, Z, near, beta, purity = lam[pure], Z[:, pure], near[pure], beta[pure], purity[pure]
-    if k is not None and lam.size > k:
-        closest = np.sort(np.argsort(np.abs(lam - sigma), kind="stable")[:k])
-        lam, Z, near, beta, purity = lam[closest], Z[:, closest], near[closest], beta[closest], purity[closest]
+    beta, purity, fields = identify_modes(pencil, Z)
+    sel = np.nonzero(purity >= min_purity)[0]
+    rejected += int(purity.size - sel.size)
+    if k is not None and sel.size > k:
+        sel = sel[np.sort(np.argsort(np.abs(lam[sel] - sigma), kind="stable")[:k])]
+    lam, Z, near, beta, purity = lam[sel], Z[:, sel], near[sel], beta[sel], purity[sel]
+    fields = {f: v[:, sel] for f, v in fields.items()}
 
     ref = reference_eigenvalues(state, lam, beta)
     rel = np.abs(lam - ref) / np.maximum(np.abs(ref), floor)
@@ -146,7 +146,7 @@ def solve(state, N: int = 64, method: str = "ultraspherical", k: int | None = No
                else f"{missing} L1 mode(s) less stable than the reported leading one were not resolved")
         warnings.warn(f"{method} solve of {state!r} at N={N}: {why}; treat these eigenvalues with care",
                       CrossCheckWarning, stacklevel=2)
-    scale_vec = _normalisation(pencil, Z)
+    scale_vec = _normalisation(fields)
     return Spectrum(state=state, method=method, N=N, N_check=N2, eigenvalues=lam, beta=beta, purity=purity,
                     reference=ref, relative_difference=rel, crosscheck=worst, crosscheck_ok=ok,
                     crosscheck_tol=crosscheck_tol, rejected=rejected, drift=near, target=sigma, k=k, missing=missing,
@@ -171,18 +171,13 @@ def _missing_leading(state, lam, N, floor) -> int:
     return int(np.count_nonzero(dist > 1e-6 * np.maximum(np.abs(above), floor)))
 
 
-def _normalisation(pencil, Z):
-    """Per-mode divisor making φ'(−1/2) = 1 (T'(−1/2) = 1 when φ' ≡ 0)."""
-    if Z.shape[1] == 0:
-        return np.ones(0, dtype=complex)
-    from ..discretization.chebyshev import chebyshev_nodes
-    y = chebyshev_nodes(2 * pencil.N)
-    vals = pencil.evaluate(Z, y)
-    size = {f: np.max(np.abs(v), axis=0) for f, v in vals.items()}
+def _normalisation(fields) -> np.ndarray:
+    """Per-mode divisor making φ'(−1/2) = 1 (T'(−1/2) = 1 when φ' ≡ 0), from
+    the eigenfunctions on the identification grid (row 0 is y = −1/2)."""
+    size = {f: np.max(np.abs(v), axis=0) if v.size else np.zeros(v.shape[1]) for f, v in fields.items()}
     total = sum(size.values())
-    wall = pencil.evaluate(Z, [-0.5])
     use_phi = size["phi"] >= 1e-8 * total
-    return np.where(use_phi, wall["phi"][0], wall["T"][0])
+    return np.where(use_phi, fields["phi"][0], fields["T"][0]).astype(complex)
 
 
 def minimum_N(beta: int) -> int:
