@@ -13,7 +13,7 @@ import pytest
 
 import shearband_spectral as sb
 from shearband_spectral.operators import dedalus_form as df
-from shearband_spectral.operators.terms import active_terms
+from shearband_spectral.equations.evaluate import linear_terms
 from shearband_spectral.operators.ultraspherical import ultraspherical_pencil
 from shearband_spectral.solvers.eig import dense_eigs
 
@@ -95,7 +95,7 @@ def test_naive_equal_order_problem_has_the_two_zero_modes():
     Dedalus returns ω = 0 twice (mean-density and spurious density modes)."""
     s = sb.USF(0.3, 0.6, 20)
     a30 = sb.dispersion_parts(s, 1)["a30"]
-    naive = df.DedalusForm(32, active_terms(s), naive=True)
+    naive = df.DedalusForm(32, linear_terms(s), naive=True)
     naive.set_state(s)
     lam, _ = naive.eigs_dense(algorithm="qz")
     assert np.count_nonzero(np.abs(lam) < 1e-9 * a30) == 2
@@ -121,8 +121,8 @@ def test_qz_path_is_solve_dense_and_agrees_less_tightly():
 def test_effect_switch_removes_the_term_from_the_problem():
     on = sb.USF(0.5, 0.6, 20)
     off = sb.USF(0.5, 0.6, 20, effects={"dufour": False})
-    form = df.dedalus_form(off, 40)
-    assert "dufour" not in form.params and "dufour" in df.dedalus_form(on, 40).params
+    names = lambda form: {sig[0] for sig in form.params}   # noqa: E731
+    assert "dufour" not in names(df.dedalus_form(off, 40)) and "dufour" in names(df.dedalus_form(on, 40))
     spec = sb.solve(off, 40, method="dedalus")
     assert spec.crosscheck < TOL        # against L1 without μ
     assert abs(spec.leading - sb.solve(on, 40, method="dedalus").leading) > 1e-6
@@ -155,7 +155,7 @@ def test_cached_problem_is_reused_and_matches_fresh_builds():
     assert df.dedalus_form(s2, N) is form            # one problem, new parameter values
     _, a1_again, _ = df.dedalus_eigs(s1, N)
     for s, got in ((s1, a1), (s2, a2), (s1, a1_again)):
-        fresh = df.DedalusForm(N, active_terms(s))
+        fresh = df.DedalusForm(N, linear_terms(s))
         fresh.set_state(s)
         want, _ = fresh.eigs_dense()
         assert got.size == want.size

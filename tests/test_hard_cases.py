@@ -4,7 +4,7 @@ import pytest
 from shearband_spectral.analysis.hard_cases import CASES, PATHS, check
 
 PARAMS = [pytest.param(c, p, id=f"{c.name}-{p}", marks=[pytest.mark.dedalus] if p == "dedalus" else [])
-          for c in CASES for p in PATHS if p in c.tolerance]
+          for c in CASES for p in PATHS if p in c.tolerance and p not in c.not_run]
 
 
 @pytest.mark.parametrize("case,path", PARAMS)

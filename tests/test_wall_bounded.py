@@ -58,7 +58,7 @@ def test_pencil_has_no_infinite_eigenvalues_and_no_mean_density_mode():
     for build in (ultraspherical_pencil, collocation_pencil):
         p = build(s, 32)
         A = p.A.toarray() if p.sparse else p.A
-        B = p.B.toarray()
+        B = p.B.toarray() if hasattr(p.B, "toarray") else p.B
         assert np.linalg.matrix_rank(B) == B.shape[0]          # regular: no infinite eigenvalues
         w = np.linalg.eigvals(np.linalg.solve(B, A))
         assert np.all(np.isfinite(w))

@@ -14,11 +14,11 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..operators.reduced import dispersion_parts, eigenvalues_at_wavenumber
-from ..physics.base_state import USF
+from ..operators.supremum import Q_MAX, accumulation_point, dominant_over_widths, least_stable
 from ..solvers.solve import minimum_N
 
-Q_MAX = 50.0          # inverse particle diameters: far beyond any continuum scale
+__all__ = ["DominantMode", "dominant", "dominant_analytic", "dominant_brute_force", "dominant_over_widths",
+           "accumulation_point", "least_stable", "Q_MAX", "minimum_N"]
 
 
 class DominantMode(tuple):
@@ -44,18 +44,6 @@ class DominantMode(tuple):
         return self[1]
 
 
-def accumulation_point(state) -> float:
-    """ω_∞ = −a06/a16: where the least stable eigenvalue goes as q → ∞."""
-    a = dispersion_parts(state, 1)
-    return float(-a["a06"] / a["a16"])
-
-
-def least_stable(state, beta) -> np.ndarray:
-    """ω^l(β): the eigenvalue of L1(β) with the largest real part (complex)."""
-    q = np.pi * np.asarray(beta, dtype=float) / float(state.H)
-    return eigenvalues_at_wavenumber(state, q)[..., 0]
-
-
 def dominant_analytic(state, q_max: float = Q_MAX) -> DominantMode:
     if not state.scalar:
         raise ValueError(f"dominant needs a single state, got shape {state.shape}")
@@ -64,46 +52,6 @@ def dominant_analytic(state, q_max: float = Q_MAX) -> DominantMode:
     if lim[0]:
         return DominantMode(complex(w[0]), None, True)
     return DominantMode(complex(w[0]), int(b[0]), False)
-
-
-def dominant_over_widths(phi, e, H, model=None, effects=None, n_q: int = 400, q_max: float = Q_MAX):
-    """ω^d for one (φ, e) and many widths H (1-D array): (omega, beta, at_limit).
-
-    L1 depends on (β, H) only through q = πβ/H, so the least stable eigenvalue
-    ω^l(q) is sampled once on a log grid of q covering every width; near each
-    of its local maxima (and at β = 1) L1 is then solved exactly at the few
-    integer β that can attain the maximum for each H.  ``at_limit`` marks the
-    widths whose supremum is the accumulation point ω_∞ (beta = 0 there)."""
-    H = np.asarray(H, dtype=float)
-    s1 = USF(phi, e, 1.0, model, effects)
-    q = np.geomspace(np.pi / H.max(), q_max, n_q)
-    wl = eigenvalues_at_wavenumber(s1, q)[:, 0]
-    r = wl.real
-    # interior local maxima; the ends need no candidates: q = π/H_max is β = 1
-    # (always a candidate) and a maximum at q_max is the rise toward ω_∞
-    peaks = [i for i in range(1, n_q - 1) if r[i] >= r[i - 1] and r[i] >= r[i + 1]]
-    rising_tail = r[-1] > r[-2]
-    cands = [np.ones_like(H)]
-    for i in peaks:
-        lo, hi = q[max(i - 1, 0)], q[min(i + 1, n_q - 1)]
-        b_lo = np.maximum(np.floor(lo * H / np.pi), 1)
-        b_hi = np.maximum(np.ceil(hi * H / np.pi), 1)
-        span = int(np.max(b_hi - b_lo)) + 1
-        for d in range(span):
-            cands.append(np.minimum(b_lo + d, b_hi))
-    betas = np.stack(cands, axis=1)                         # (nH, ncand)
-    w = eigenvalues_at_wavenumber(s1, np.pi * betas / H[:, None])[..., 0]
-    j = np.argmax(w.real, axis=1)
-    omega = w[np.arange(H.size), j]
-    beta = betas[np.arange(H.size), j].astype(int)
-    at_limit = np.zeros(H.size, dtype=bool)
-    if rising_tail:
-        w_inf = accumulation_point(s1)
-        lim = w_inf > omega.real
-        omega = np.where(lim, w_inf + 0j, omega)
-        beta = np.where(lim, 0, beta)
-        at_limit = lim
-    return omega, beta, at_limit
 
 
 def dominant_brute_force(state, q_max: float = Q_MAX) -> DominantMode:

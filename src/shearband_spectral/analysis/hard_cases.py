@@ -44,7 +44,8 @@ def _neutral_width(sign: float) -> float:
     return float(critical_width(0.5, 0.6)) * (1 + sign * 1e-9)
 
 
-T10 = {"ultraspherical": 1e-10, "collocation": 1e-9, "dedalus": 1e-10}
+TOLERANCE = 1e-10          # one tolerance, every path
+T10 = {p: TOLERANCE for p in PATHS}
 CASES = (
     HardCase("close packing 0.81", 0.81, 0.6, 50, "χ large, near φ_c", T10),
     HardCase("close packing 0.819", 0.819, 0.6, 50, "χ ≈ 100: stiff coefficients", T10),
@@ -55,21 +56,16 @@ CASES = (
     HardCase("near elastic 0.99999", 0.6, 0.99999, 200, "T0 ≈ 1e5 × its e = 0.6 value", T10),
     HardCase("perfectly inelastic", 0.6, 0.0, 20, "e = 0", T10),
     HardCase("cumulant sign change", 0.6, 1 / np.sqrt(2), 30, "c(e) = 0 at e = 1/√2", T10),
-    HardCase("dilute 1e-3", 1e-3, 0.6, 20, "T'/φ' ~ 1e8: needs the equilibrated pencil",
-             {"ultraspherical": 1e-10, "collocation": "flagged", "dedalus": "flagged"}),
+    HardCase("dilute 1e-3", 1e-3, 0.6, 20, "T'/φ' ~ 1e8: needs the equilibrated pencil on every path", T10),
     HardCase("huge channel, e = 0.9", 0.6, 0.9, 1e4, "dominant β = 225, N = 587", T10),
-    HardCase("huge channel, e = 0.5", 0.6, 0.5, 1e4, "dominant β = 868, N = 2194",
-             {"ultraspherical": 1e-10},
-             not_run={"collocation": "dense N = 2194 LU (8772², 600 MB): minutes",
-                      "dedalus": "N = 2194 build: minutes"}),
+    HardCase("huge channel, e = 0.5", 0.6, 0.5, 1e4, "dominant β = 868, N = 2194", T10,
+             not_run={"collocation": "dense N = 2194 LU (8772², 600 MB): about a minute; "
+                                     "scripts/robustness_report.py runs it",
+                      "dedalus": "N = 2194 build: minutes; scripts/robustness_report.py runs it"}),
     HardCase("narrow channel", 0.5, 0.6, 0.5, "H = 0.5: strongly damped, β = 1", T10),
-    HardCase("high mode β = 200", 0.5, 0.6, 20, "mode β = 200 at H = 20, N = 524",
-             {"ultraspherical": 1e-10, "dedalus": 1e-10}, beta=200,
-             not_run={"collocation": "N = 524 dense collocation round-off ~1e-5 (docs/accuracy.md)"}),
-    HardCase("neutral, stable side", 0.5, 0.6, _neutral_width(-1), "H = H_c (1 − 1e-9): ω^d ≈ −7e-12",
-             T10 | {"collocation": 1e-7}),
-    HardCase("neutral, unstable side", 0.5, 0.6, _neutral_width(+1), "H = H_c (1 + 1e-9): ω^d ≈ +7e-12",
-             T10 | {"collocation": 1e-7}),
+    HardCase("high mode β = 200", 0.5, 0.6, 20, "mode β = 200 at H = 20, N = 524", T10, beta=200),
+    HardCase("neutral, stable side", 0.5, 0.6, _neutral_width(-1), "H = H_c (1 − 1e-9): ω^d ≈ −7e-12", T10),
+    HardCase("neutral, unstable side", 0.5, 0.6, _neutral_width(+1), "H = H_c (1 + 1e-9): ω^d ≈ +7e-12", T10),
 )
 
 

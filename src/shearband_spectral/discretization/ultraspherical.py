@@ -67,3 +67,39 @@ def boundary_rows(M: int, order: int) -> np.ndarray:
     if order == 1:
         return 2.0 * np.vstack([(-1.0) ** (n + 1) * n**2, n**2.0])
     raise ValueError("only Dirichlet (0) and Neumann (1) boundary rows are needed")
+
+
+def jacobi(M: int, lam: int) -> sp.csr_matrix:
+    """Multiplication by x in the C^(λ) basis (λ ≥ 1), M × M (the last column
+    is truncated): x C_n = [(n + 1) C_{n+1} + (n + 2λ − 1) C_{n−1}] / (2(n + λ))."""
+    n = np.arange(M)
+    sub = (n[:-1] + 1.0) / (2.0 * (n[:-1] + lam))            # row n+1, column n
+    sup = (n[1:] + 2.0 * lam - 1.0) / (2.0 * (n[1:] + lam))  # row n−1, column n
+    return sp.csr_matrix(sp.diags([sub, sup], [-1, 1], shape=(M, M)))
+
+
+def multiplication(M: int, coefficients, lam: int) -> sp.csr_matrix:
+    """Multiplication by c(y) = Σ a_k T_k(2y) acting on C^(λ) coefficients
+    (λ ≥ 1), M × M, exact in every row for a polynomial of degree < M.
+
+    Clenshaw's recurrence on the Jacobi operator with c expanded in C^(λ):
+    B_k = a_k I + (2(k + λ)/(k + 1)) X B_{k+1} − ((k + 2λ)/(k + 2)) B_{k+2},
+    c(X) = B_0 (Olver & Townsend, SIAM Review 2013).  Built at size
+    M + deg(c) + 1, where the truncated X reproduces the exact product in the
+    leading M × M block, then cut to M × M.  Banded with bandwidth deg(c)."""
+    if lam < 1:
+        raise ValueError("multiplication is built in C^(λ) with λ >= 1")
+    a_T = np.atleast_1d(np.asarray(coefficients))
+    K = a_T.size - 1
+    if K == 0:
+        return (a_T[0] * sp.identity(M, format="csr", dtype=a_T.dtype)).tocsr()
+    Mp = M + K + 1
+    a = convert(K + 2 * lam + 1, 0, lam)[: K + 1, : K + 1] @ a_T      # C^(λ) coefficients of c (same degree)
+    X = jacobi(Mp, lam)
+    I = sp.identity(Mp, format="csr", dtype=np.result_type(a, float))
+    b1 = sp.csr_matrix((Mp, Mp), dtype=I.dtype)
+    b2 = b1
+    for k in range(K, -1, -1):
+        b = a[k] * I + (2.0 * (k + lam) / (k + 1.0)) * (X @ b1) - ((k + 2.0 * lam) / (k + 2.0)) * b2
+        b2, b1 = b1, b
+    return b1[:M, :M].tocsr()

@@ -1,101 +1,171 @@
-"""The wall-bounded operator of eq. Loperator by Chebyshev collocation.
+"""The wall-bounded operator by Chebyshev collocation, integration-preconditioned.
 
-Velocity and temperature live on the N + 1 Chebyshev–Lobatto nodes; the
-density lives on the N − 1 interior nodes, i.e. in P_{N−2} (the P_N–P_{N−2}
-pair of Stokes solvers).
+Every equation is collocated at the N − 1 interior Chebyshev–Lobatto nodes
+y_i = −cos(πi/N)/2.  The unknowns are not the nodal values but the Chebyshev
+coefficients of the first derivative h = ∂f/∂y of each field, from which the
+field follows by exact spectral integration (the integration formulation of
+Greengard and of Coutsias, Hagstrom & Torres) and the second derivative by
+one exact differentiation:
 
-Why a lower-degree density.  The continuity equation ∂φ'/∂t = −φ0 ∂v'/∂y
-holds no derivative of φ', which is pressure-like: φ' enters the momentum
-equations through its gradient only.  With equal order (φ' ∈ P_N) the
-discrete gradient has a non-trivial kernel beyond the constants (the
-polynomial whose derivative vanishes at every interior node), which shows up
-as a spurious eigenvalue at ω = 0 that sits on the neutral line and hides the
-true dominant mode of every stable state.  P_{N−2} removes that kernel: the
-only density left with no discrete gradient is the constant.
+    u' = I[h_u],          h_u ∈ P_{N−1},  ∫ h_u dy = 0          (v' alike)
+    T' = I[h_T] + a,      h_T ∈ P_{N−1},  h_T(±1/2) = 0
+    φ' = I[h_φ] + a,      h_φ ∈ P_{N−3}   (a fixed by ∫φ' dy = 0 at k_x = 0)
 
-The mean-density mode.  The walls conserve mass: d/dt ∫φ' dy =
-−φ0 [v']_{−1/2}^{1/2} = 0, so every ω ≠ 0 mode has ∫φ' dy = 0, and φ' = const
-(with the T' that balances it, ω = 0) is not a perturbation of this channel
-but a change of base state (another φ0).  We restrict φ' to the zero-mean
-subspace (Gauss-exact quadrature of its interpolant) and project the
-continuity equation onto the same subspace (an orthonormal basis Q, Q^T Q = I,
-so the projection is well conditioned).
+(I the indefinite integral from the lower wall), so the wall conditions
+u' = v' = 0 and ∂T'/∂y = 0 at y = ±1/2 (eq. BCsPerturbed plus impermeability)
+hold exactly.  Why: a nodal-value collocation matrix of d²/dy² has entries
+O(N⁴), and the backward error of an eigen-solve is relative to them — the
+leading eigenvalues (|ω| ~ 1e-3) lost accuracy like N⁴ (1.5e-8 relative at
+N = 128 for (0.5, 0.6, 20)).  Here the largest entries are O(N²) and the
+field is an integral of its unknowns; the leading eigenvalue stays at
+1e-12–1e-11 up to N = 768 (docs/accuracy.md).  Taking the *second* derivative
+as unknown (entries O(1)) is worse for wide channels: there the slow modes are
+governed by the undifferentiated terms, and a field obtained by integrating
+twice an oscillation (πβ)² times larger loses (πβ)² ε (measured 1e-8 at
+H = 1e4, β = 225, against 7.5e-11 here).  The eigenproblem is generalized,
+A z = ω B z, with B the (nonsingular) map from the unknowns to the field values
+at the nodes.
 
-Boundary conditions u' = v' = 0 and ∂T'/∂y = 0 at y = ±1/2 (eq. BCsPerturbed,
-plus impermeability) are eliminated: the Dirichlet wall values are zero and
-the two Neumann wall values of T' are solved from D T' = 0.  The result is a
-standard problem A z = ω z (B = I) with no infinite eigenvalues.
+Why a lower-degree density (P_N–P_{N−2}).  The continuity equation holds no
+derivative of φ', which is pressure-like: φ' enters the momentum equations
+through its gradient only.  With equal order the discrete gradient at the
+interior nodes has a kernel beyond the constants (T_N(2y) + const), a spurious
+ω = 0 eigenvalue on the neutral line.  φ' ∈ P_{N−2} removes it.
 
-Round-off: collocation derivative matrices have entries O(N^{2k}); the
-leading eigenvalues keep ~1e-11 up to N ≈ 48 and lose accuracy roughly like
-N^4 beyond (see docs/accuracy.md).  The ultraspherical discretization does
-not; it is the default.
+The mean-density mode.  At k_x = 0 the walls conserve mass: d/dt ∫φ' dy =
+−[φ0 v' + v0 φ']_{−1/2}^{1/2} = 0, so every ω ≠ 0 mode has ∫φ' dy = 0, and
+φ' = const (with the T' that balances it, ω = 0) is a change of base state, not
+a perturbation.  φ' is restricted to zero mean (a fixed by the others) and the
+continuity residual is projected onto the complement of the mean functional
+(an orthonormal basis Q, so the projection is well conditioned).  At k_x ≠ 0
+mass moves along x, the cross-sectional mean of φ' is not conserved, and φ' is
+unconstrained.
+
+Any x-independent base state and any k_x: the operator is assembled from the
+generated linear terms (``equations.linear_terms``) as
+A(k_x) = Σ_b (i k_x)^b A_b; a coefficient varying across the channel is a
+diagonal matrix of its values at the collocation points.
 """
 from __future__ import annotations
 
+from functools import lru_cache
+
 import numpy as np
 import scipy.linalg as sl
-import scipy.sparse as sp
+from numpy.polynomial import chebyshev as C
 
-from ..discretization.chebyshev import (barycentric_differentiation, barycentric_matrix, barycentric_weights,
-                                        chebyshev_nodes, clenshaw_curtis_weights, differentiation_matrices,
+from ..discretization.chebyshev import (barycentric_matrix, chebyshev_nodes, clenshaw_curtis_weights,
                                         interior_barycentric_weights)
-from .pencil import Pencil, check_N
-from .terms import FIELDS, active_terms
+from ..equations.evaluate import linear_terms
+from .pencil import FIELDS, PencilFamily, check_N
 
 
-def collocation_pencil(state, N: int) -> Pencil:
-    """Assemble the collocation problem for a scalar USF on N + 1 nodes."""
+@lru_cache(maxsize=32)
+def _integral(m: int, times: int) -> np.ndarray:
+    """Coefficient map of the ``times``-fold integral from y = −1/2 (x = −1)
+    of a degree-(m−1) T-series in x = 2y: ((m + times) × m)."""
+    return C.chebint(np.eye(m), m=times, lbnd=-1, scl=0.5, axis=0)
+
+
+def _mean_weights(m: int) -> np.ndarray:
+    """∫ T_k(2y) dy over the channel, k < m: 1/(1 − k²) for even k, 0 for odd."""
+    k = np.arange(m, dtype=float)
+    out = np.zeros(m)
+    even = k % 2 == 0
+    out[even] = 1.0 / (1.0 - k[even] ** 2)
+    return out
+
+
+def _pad(M: np.ndarray, rows: int) -> np.ndarray:
+    out = np.zeros((rows, M.shape[1]), dtype=M.dtype)
+    out[: M.shape[0]] = M
+    return out
+
+
+def _derivative(R: int) -> np.ndarray:
+    """d/dy on T-coefficients (x = 2y), R × R."""
+    return _pad(2.0 * C.chebder(np.eye(R), axis=0), R)
+
+
+@lru_cache(maxsize=16)
+def field_maps(N: int, mean_free: bool) -> dict:
+    """{field: [C0, C1, C2]}: T-coefficients (degree ≤ N) of the field and of
+    its first two y-derivatives, as matrices acting on the field's unknowns
+    (coefficients of its first derivative h, plus a constant where the wall
+    conditions leave one free)."""
+    R = N + 1
+    one = np.zeros(R)
+    one[0] = 1.0
+    D = _derivative(R)
+    maps = {}
+    m = N                                          # u', v': h ∈ P_{N-1}, ∫ h = 0 (zero at both walls)
+    Qh = sl.null_space(_mean_weights(m)[None, :])
+    I1 = _pad(_integral(m, 1), R)
+    maps["u"] = maps["v"] = [I1 @ Qh, _pad(Qh, R), D @ _pad(Qh, R)]
+    ends = np.vstack([(-1.0) ** np.arange(m), np.ones(m)])           # T': h(∓1/2) = 0, plus a constant
+    Qt = sl.null_space(ends)
+    maps["T"] = [np.column_stack([I1 @ Qt, one]), np.column_stack([_pad(Qt, R), 0 * one]),
+                 np.column_stack([D @ _pad(Qt, R), 0 * one])]
+    mp = N - 2                                     # φ' ∈ P_{N-2}: h ∈ P_{N-3}, plus a constant
+    J1 = _pad(_integral(mp, 1), R)
+    if mean_free:                                  # the constant makes ∫φ' dy = 0
+        a = -_mean_weights(R) @ J1
+        maps["phi"] = [J1 + np.outer(one, a), _pad(np.eye(mp), R), D @ _pad(np.eye(mp), R)]
+    else:
+        maps["phi"] = [np.column_stack([J1, one]), np.column_stack([_pad(np.eye(mp), R), 0 * one]),
+                       np.column_stack([D @ _pad(np.eye(mp), R), 0 * one])]
+    return maps
+
+
+def collocation_family(state, N: int, streamwise: bool) -> PencilFamily:
+    """The k_x-polynomial parts of the collocation problem for a scalar base
+    state on N + 1 nodes (``streamwise``: the k_x ≠ 0 structure)."""
     N = check_N(N)
-    if not state.scalar:
-        raise ValueError(f"the wall-bounded operator needs a single state (scalar phi, e, H), got shape {state.shape}")
     y = chebyshev_nodes(N)
-    D, D2 = differentiation_matrices(N, order=2)
-    inner = slice(1, N)
+    yi = y[1:N]
+    E = C.chebvander(2.0 * yi, N)                                    # values at the nodes, |entries| ≤ 1
+    maps = field_maps(N, not streamwise)
+    at_nodes = {f: [E @ Cn for Cn in maps[f]] for f in FIELDS}       # ∂^n f at the nodes
     n = N - 1
-    yi = y[inner]
-    wi = interior_barycentric_weights(N)
-    Dp = barycentric_differentiation(yi, wi)
-    Dp2 = Dp @ Dp
-    np.fill_diagonal(Dp2, 0.0)
-    np.fill_diagonal(Dp2, -Dp2.sum(axis=1))
+    if streamwise:
+        left_phi = np.eye(n)
+    else:   # project continuity off the mean functional of the P_{N-2} interpolant
+        w_mean = clenshaw_curtis_weights(N) @ barycentric_matrix(yi, interior_barycentric_weights(N), y)
+        left_phi = sl.null_space(w_mean[None, :]).T                   # (n-1, n), orthonormal rows
+    left = {"phi": left_phi, "u": None, "v": None, "T": None}
 
-    # u', v': zero wall values; T': wall values from the Neumann rows.
-    T_wall = -np.linalg.solve(D[[0, N]][:, [0, N]], D[[0, N]][:, inner])
-    P_dir = np.zeros((N + 1, n))
-    P_dir[inner] = np.eye(n)
-    P_T = P_dir.copy()
-    P_T[[0, N]] = T_wall
-    prolong = {"u": P_dir, "v": P_dir, "T": P_T}
-    Dk = {0: np.eye(N + 1), 1: D, 2: D2}
-    Dphi = {0: np.eye(n), 1: Dp, 2: Dp2}
-
-    # zero-mean density: weights integrate the P_{N-2} interpolant exactly
-    w_mean = clenshaw_curtis_weights(N) @ barycentric_matrix(yi, wi, y)
-    Q = sl.null_space(w_mean[None, :])                        # (n, n-1), orthonormal
-    right = {"phi": Q, "u": np.eye(n), "v": np.eye(n), "T": np.eye(n)}
-    left = {"phi": Q.T, "u": np.eye(n), "v": np.eye(n), "T": np.eye(n)}
-
-    H2 = float(state.H) ** -2
     blocks = {}
-    for t in active_terms(state):
-        coef = float(t.coefficient(state)) * (H2 if t.diffusive else 1.0)
-        M = Dphi[t.order] if t.field == "phi" else Dk[t.order][inner] @ prolong[t.field]
-        key = (t.equation, t.field)
-        blocks[key] = blocks.get(key, 0.0) + coef * M
-    sizes = {f: right[f].shape[1] for f in FIELDS}
-    A = np.block([[left[r] @ blocks[(r, c)] @ right[c] if (r, c) in blocks else np.zeros((sizes[r], sizes[c]))
-                   for c in FIELDS] for r in FIELDS])
+    for t in linear_terms(state):
+        if t.kx_power and not streamwise:
+            continue
+        coef = t.coefficient if t.constant else t.coefficient(yi)[:, None]
+        key = (t.kx_power, t.equation, t.field)
+        blocks[key] = blocks.get(key, 0.0) + coef * at_nodes[t.field][t.y_order]
+    sizes = {f: maps[f][0].shape[1] for f in FIELDS}
+    lrows = {f: (sizes[f] if left[f] is not None else n) for f in FIELDS}
 
-    bw = barycentric_weights(N)
+    def proj(r, M):
+        return M if left[r] is None else left[r] @ M
 
-    def evaluate(parts, yq):
-        phi_int = Q @ parts["phi"]
-        out = {"phi": barycentric_matrix(yi, wi, yq) @ phi_int}
-        K = barycentric_matrix(y, bw, yq)
-        for f in ("u", "v", "T"):
-            out[f] = K @ (prolong[f] @ parts[f])
-        return out
+    powers = sorted({b for b, _, _ in blocks})
+    parts = {b: np.block([[proj(r, blocks[(b, r, c)]) if (b, r, c) in blocks else np.zeros((lrows[r], sizes[c]))
+                           for c in FIELDS] for r in FIELDS]) for b in powers}
+    B = np.block([[proj(r, at_nodes[r][0]) if r == c else np.zeros((lrows[r], sizes[c])) for c in FIELDS]
+                  for r in FIELDS])
 
-    return Pencil("collocation", N, A, sp.identity(A.shape[0], format="csr"), sizes, evaluate,
-                  field_scale={"phi": float(state.phi), "u": 1.0, "v": 1.0, "T": float(state.T0)})
+    def coefficients(parts_):
+        return {f: maps[f][0] @ parts_[f] for f in FIELDS}
+
+    def evaluate(parts_, yq):
+        x = 2.0 * yq
+        return {f: C.chebval(x, c).T.reshape(len(yq), -1) for f, c in coefficients(parts_).items()}
+
+    phi0, T0 = state.scales() if hasattr(state, "scales") else (float(state.phi), float(state.T0))
+    return PencilFamily("collocation", N, parts, B, sizes, evaluate, streamwise=streamwise,
+                        field_scale={"phi": phi0, "u": 1.0, "v": 1.0, "T": T0}, _coefficients=coefficients)
+
+
+def collocation_pencil(state, N: int, kx: float = 0.0):
+    """Assemble the collocation problem for a scalar base state on N + 1
+    nodes at streamwise wavenumber k_x."""
+    return collocation_family(state, N, streamwise=(kx != 0)).pencil(kx)

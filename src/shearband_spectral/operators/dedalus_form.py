@@ -114,10 +114,12 @@ from collections import OrderedDict
 
 import numpy as np
 import scipy.linalg as sla
+import scipy.sparse as sparse
+import scipy.sparse.linalg as spla
 from numpy.polynomial import chebyshev as C
 
-from .pencil import check_N
-from .terms import FIELDS, active_terms
+from ..equations.evaluate import linear_terms
+from .pencil import FIELDS, check_kx, check_N
 
 INSTALL_HINT = "Dedalus is not installed; run `bash scripts/setup.sh` (builds dedalus==3.0.5 with CC=mpicc)"
 DEDALUS_LOG_LEVEL = logging.WARNING
@@ -204,23 +206,41 @@ def _chebyshev_scale(dist, basis) -> np.ndarray:
     return s
 
 
-class DedalusForm:
-    """The Dedalus EVP for one N and one set of active terms (see module doc)."""
+def _signature(t) -> tuple:
+    """What fixes a term's place in the Dedalus problem (not its value)."""
+    return (t.name, t.equation, t.field, t.kx_power, t.y_order, not t.constant)
 
-    def __init__(self, N: int, terms, *, naive: bool = False):
-        """``naive=True`` builds the equal-order, ungauged problem (every field
-        of degree N, no tau in continuity, no ∫φ' = 0) for diagnostics: it has
-        the two ω = 0 eigenvalues described in the module docstring."""
+
+def _parameter_name(i: int, sig) -> str:
+    name, eq, field, b, n, _ = sig
+    return f"c{i}_{name}_{field}_in_{eq}_k{b}y{n}"
+
+
+class DedalusForm:
+    """The Dedalus EVP for one N, one k_x structure and one set of terms (see
+    module doc)."""
+
+    def __init__(self, N: int, terms, *, naive: bool = False, streamwise: bool = False):
+        """``terms``: the state's ``equations.linear_terms`` (their signatures
+        fix the problem; values are set by ``set_state``).  ``streamwise``:
+        the k_x ≠ 0 structure (no gauge, φ' unconstrained).  ``naive=True``
+        builds the equal-order, ungauged k_x = 0 problem (every field of degree
+        N, no tau in continuity, no ∫φ' = 0) for diagnostics: it has the two
+        ω = 0 eigenvalues described in the module docstring."""
         d3 = import_dedalus()
         self.naive = bool(naive)
+        self.streamwise = bool(streamwise)
+        if self.naive and self.streamwise:
+            raise ValueError("the naive diagnostic problem exists at k_x = 0 only")
+        gauge = not (naive or streamwise)
         self.N = N
-        self.names = tuple(t.name for t in terms)
-        coord = d3.Coordinate("y")
+        self.signatures = tuple(_signature(t) for t in terms if streamwise or t.kx_power == 0)
+        coord = self.coord = d3.Coordinate("y")
         dist = self.dist = d3.Distributor(coord, dtype=np.complex128)
         bounds = (-0.5, 0.5)
         ybasis = d3.Chebyshev(coord, size=N + 1, bounds=bounds)
         pbasis = ybasis if naive else d3.Chebyshev(coord, size=N - 1, bounds=bounds)
-        bases = {"phi": pbasis, "u": ybasis, "v": ybasis, "T": ybasis}
+        bases = self.bases = {"phi": pbasis, "u": ybasis, "v": ybasis, "T": ybasis}
         f = self.fields = {name: dist.Field(name=name, bases=bases[name]) for name in FIELDS}
         omega = dist.Field(name="omega")
         dy = lambda A: d3.Differentiate(A, coord)  # noqa: E731
@@ -230,25 +250,29 @@ class DedalusForm:
 
         self.params = OrderedDict()
         rhs = {name: [] for name in FIELDS}
-        for t in terms:
-            c = self.params[t.name] = dist.Field(name=f"c_{t.name}")
-            expr = f[t.field]
-            for _ in range(t.order):
+        for i, sig in enumerate(self.signatures):
+            _, eq, field, _, order, profile = sig
+            # a profile is an NCC on the basis of the field it multiplies (a
+            # smaller-basis NCC times a larger-basis field fails to convert in 3.0.5)
+            c = self.params[sig] = dist.Field(name=_parameter_name(i, sig),
+                                              bases=bases[field] if profile else None)
+            expr = f[field]
+            for _ in range(order):
                 expr = dy(expr)
-            rhs[t.equation].append(c * expr)
+            rhs[eq].append(c * expr)
 
         taus = {name: (dist.Field(name=f"tau_{name}1"), dist.Field(name=f"tau_{name}2")) for name in FIELDS}
         tau_gauge = dist.Field(name="tau_gauge")
         tau_fields = [name for name in FIELDS if not (naive and name == "phi")]
         variables = [f[name] for name in FIELDS] + [x for name in tau_fields for x in taus[name]]
-        if not naive:
+        if gauge:
             variables.append(tau_gauge)
         problem = d3.EVP(variables, eigenvalue=omega)
         for name in FIELDS:
             lb = eq_basis[name]
             if name in tau_fields:   # first: the partial sums are in C^(K), size N + 1, from the start
                 eq = d3.Lift(taus[name][0], lb, -1) + d3.Lift(taus[name][1], lb, -2)
-                if name == "phi" and not naive:
+                if name == "phi" and gauge:
                     eq = eq + tau_gauge
                 eq = eq + omega * f[name]
             else:
@@ -260,7 +284,7 @@ class DedalusForm:
             expr = f[name] if order == 0 else dy(f[name])
             problem.add_equation((d3.Interpolate(expr, coord, -0.5), 0))
             problem.add_equation((d3.Interpolate(expr, coord, 0.5), 0))
-        if not naive:
+        if gauge:
             problem.add_equation((d3.Integrate(f["phi"], coord), 0))
         self.problem = problem
         self.solver = problem.build_solver(ncc_cutoff=0.0, entry_cutoff=0.0)
@@ -269,27 +293,37 @@ class DedalusForm:
         self.values = None            # parameter values the current matrices were built with
         self._index = None
         # exact count of finite eigenvalues: zero-mean φ' of degree N-2 (naive:
-        # any φ' of degree N), and u', v', T' of degree N minus two wall
-        # conditions each
-        self.n_finite = (N + 1 if naive else N - 2) + 3 * (N - 1)
+        # any φ' of degree N; k_x ≠ 0: any φ' of degree N-2), and u', v', T' of
+        # degree N minus two wall conditions each
+        self.n_finite = (N + 1 if naive else (N - 1 if streamwise else N - 2)) + 3 * (N - 1)
 
     # ---- parameters and matrices -------------------------------------------------
-    def set_state(self, state) -> None:
-        """Put the state's coefficients into the parameters; rebuild the
-        matrices if they changed."""
-        terms = active_terms(state)
-        if tuple(t.name for t in terms) != self.names:
-            raise ValueError("state's active terms do not match this Dedalus form")
-        H2 = float(state.H) ** -2
-        values = tuple(float(t.coefficient(state)) * (H2 if t.diffusive else 1.0) for t in terms)
+    def set_state(self, state, kx: float = 0.0) -> None:
+        """Put the state's coefficients at wavenumber k_x into the parameters;
+        rebuild the matrices if they changed."""
+        terms = {_signature(t): t for t in linear_terms(state) if self.streamwise or t.kx_power == 0}
+        if tuple(terms) != self.signatures:
+            raise ValueError("the state's linear terms do not match this Dedalus form")
+        if (kx != 0) != self.streamwise:
+            raise ValueError(f"kx={kx!r} does not fit this {'streamwise' if self.streamwise else 'k_x = 0'} form")
+        values = []
+        for sig, t in terms.items():
+            factor = (1j * kx) ** t.kx_power
+            if t.constant:
+                values.append(complex(factor * t.coefficient))
+            else:
+                grid = np.real(self.dist.local_grid(self.bases[t.field])).ravel()
+                values.append(tuple(np.asarray(factor * t.coefficient(grid), dtype=complex)))
+        values = tuple(values)
         if values == self.values and hasattr(self.subproblem, "L_min"):
             return
-        for name, value in zip(self.names, values):
-            self.params[name]["g"] = value
+        for sig, value in zip(self.signatures, values):
+            self.params[sig]["g"] = np.asarray(value) if isinstance(value, tuple) else value
         self.solver.build_matrices([self.subproblem], ["M", "L"])
         self.values = values
         if self._index is None:
             self._index = self._layout()
+        self.field_scale = {"phi": float(state.phi), "u": 1.0, "v": 1.0, "T": float(state.T0)}
 
     def _layout(self) -> dict:
         """Positions of each field's Dedalus coefficients in an eigenvector
@@ -327,8 +361,8 @@ class DedalusForm:
             return lam, Z
         if algorithm != "shift-invert":
             raise ValueError(f"algorithm must be 'shift-invert' or 'qz', got {algorithm!r}")
-        A = sp.L_min.toarray()
-        B = -sp.M_min.toarray()
+        A, B, c = self._equilibrated()
+        A, B = A.toarray(), B.toarray()
         if np.isrealobj(sigma) and not (A.imag.any() or B.imag.any()):
             A, B = A.real, B.real          # the problem is real: real LAPACK, ~4x faster
         lu = sla.lu_factor(A - sigma * B, check_finite=True)
@@ -337,17 +371,40 @@ class DedalusForm:
         keep = np.sort(np.argsort(-np.abs(nu), kind="stable")[:self.n_finite])
         nu, V = nu[keep], V[:, keep]
         ok = nu != 0
-        return sigma + 1.0 / nu[ok], sp.pre_right @ V[:, ok]
+        return sigma + 1.0 / nu[ok], sp.pre_right @ (c[:, None] * V[:, ok])
 
     def eigs_sparse(self, k, sigma=0.0):
+        """The k eigenpairs nearest σ: sparse LU of the equilibrated L + σM and
+        ARPACK on its shift-inverted operator (Dedalus's own ``solve_sparse``
+        runs the same iteration on the unscaled matrices)."""
         n = self.subproblem.pre_right.shape[1]
         if k >= n - 1:
             raise ValueError(f"k={k} must be smaller than the problem size minus one ({n - 1}); use the dense solve")
-        v0 = np.cos(np.arange(self.size) + 1.0).astype(complex)   # reproducible ARPACK start
-        self.solver.solve_sparse(self.subproblem, N=k, target=sigma, v0=v0)
-        lam, Z = self.solver.eigenvalues, self.solver.eigenvectors
-        keep = np.isfinite(lam)
-        return lam[keep], Z[:, keep]
+        A, B, c = self._equilibrated()
+        dtype = complex
+        lu = spla.splu((A.astype(dtype) - sigma * B.astype(dtype)).tocsc())
+        Bc = B.astype(dtype).tocsr()
+        W = spla.LinearOperator((n, n), matvec=lambda x: lu.solve(Bc @ x), dtype=dtype)
+        v0 = np.cos(np.arange(n) + 1.0).astype(dtype)        # reproducible ARPACK start
+        nu, V = spla.eigs(W, k=k, which="LM", v0=v0)
+        ok = np.abs(nu) > 0
+        return sigma + 1.0 / nu[ok], self.subproblem.pre_right @ (c[:, None] * V[:, ok])
+
+    def _equilibrated(self):
+        """(A', B', c): Dedalus's L and −M with their unknowns scaled by the
+        natural size of their field (φ0 for φ', T0 for T', 1 otherwise) and
+        every row by its largest entry; z = c · z'.  Without it a dilute state
+        (T'/φ' ~ 1e8 within one mode) loses most of its digits."""
+        sp_ = self.subproblem
+        full = np.ones(self.size)
+        for name, idx in self._index.items():
+            full[idx] = self.field_scale[name]
+        c = np.abs(sp_.pre_right.T @ full)           # pre_right is a permutation
+        A = sp_.L_min.tocsr() @ sparse.diags(c)
+        B = (-sp_.M_min).tocsr() @ sparse.diags(c)
+        big = np.maximum(abs(A).max(axis=1).toarray().ravel(), abs(B).max(axis=1).toarray().ravel())
+        R = sparse.diags(1.0 / np.where(big > 0, big, 1.0))
+        return (R @ A).tocsr(), (R @ B).tocsr(), c
 
     # ---- real space ----------------------------------------------------------------
     def coefficients(self, Z) -> dict:
@@ -365,6 +422,10 @@ class DedalusModes:
         self.N = form.N
         self.size = form.size
         self._coefficients = form.coefficients
+
+    def coefficients(self, Z) -> dict:
+        """Chebyshev-T coefficients (in x = 2y) of each field, shape (M_f, m)."""
+        return self._coefficients(Z)
 
     def evaluate(self, Z, y) -> dict:
         """Fields (φ', u', v', T') at points ``y`` for eigenvector(s) ``Z``
@@ -388,20 +449,21 @@ def _off_eigenvalue(sigma):
 _CACHE: "OrderedDict[tuple, DedalusForm]" = OrderedDict()
 
 
-def dedalus_form(state, N: int) -> DedalusForm:
-    """The cached Dedalus problem for (N, the state's active terms), with the
-    state's coefficients loaded."""
-    terms = active_terms(state)
-    key = (N, tuple(t.name for t in terms))
+def dedalus_form(state, N: int, kx: float = 0.0) -> DedalusForm:
+    """The cached Dedalus problem for (N, k_x structure, the state's term
+    signatures), with the state's coefficients at k_x loaded."""
+    streamwise = kx != 0
+    terms = linear_terms(state)
+    key = (N, streamwise, tuple(_signature(t) for t in terms if streamwise or t.kx_power == 0))
     form = _CACHE.get(key)
     if form is None:
-        form = DedalusForm(N, terms)
+        form = DedalusForm(N, terms, streamwise=streamwise)
         _CACHE[key] = form
         while len(_CACHE) > CACHE_SIZE:
             _CACHE.popitem(last=False)
     else:
         _CACHE.move_to_end(key)
-    form.set_state(state)
+    form.set_state(state, kx)
     return form
 
 
@@ -410,8 +472,8 @@ def clear_cache() -> None:
 
 
 def dedalus_eigs(state, N: int, k: int | None = None, sigma=0.0, sparse: bool = False,
-                 algorithm: str = "shift-invert"):
-    """Eigenpairs of eq. Loperator by Dedalus.
+                 algorithm: str = "shift-invert", kx: float = 0.0):
+    """Eigenpairs of the linear operator about ``state`` at wavenumber k_x by Dedalus.
 
     Returns ``(modes, lam, Z)``: ``modes`` has ``N`` and ``evaluate(Z, y)``;
     ``lam`` the finite eigenvalues; ``Z`` the matching eigenvectors (columns,
@@ -420,9 +482,10 @@ def dedalus_eigs(state, N: int, k: int | None = None, sigma=0.0, sparse: bool = 
     ``sigma`` by Dedalus's ``solve_sparse``."""
     import_dedalus()            # first: a missing Dedalus is reported even with a warm cache
     N = check_N(N)
-    if not state.scalar:
+    kx = check_kx(kx)
+    if hasattr(state, "scalar") and not state.scalar:
         raise ValueError(f"the wall-bounded operator needs a single state (scalar phi, e, H), got shape {state.shape}")
-    form = dedalus_form(state, N)
+    form = dedalus_form(state, N, kx)
     sigma = _off_eigenvalue(sigma)
     if sparse:
         lam, Z = form.eigs_sparse(DEFAULT_K if k is None else int(k), sigma)

@@ -1,9 +1,13 @@
 """What every wall-bounded discretization hands to the solvers.
 
 A ``Pencil`` is the regular generalized eigenproblem A z = ω B z on the free
-unknowns (boundary conditions and the mass constraint already eliminated, so
-there are no infinite eigenvalues), plus a map from z back to the four
-perturbation fields at any y.
+unknowns (boundary conditions and, at k_x = 0, the mass constraint already
+eliminated, so there are no infinite eigenvalues), plus a map from z back to
+the four perturbation fields at any y.
+
+A ``PencilFamily`` holds the parts of A that multiply each power of i k_x,
+A(k_x) = Σ_b (i k_x)^b A_b, for one base state and N: a sweep or a
+continuation in k_x re-adds these instead of reassembling the operator.
 """
 from __future__ import annotations
 
@@ -13,7 +17,7 @@ from typing import Callable
 import numpy as np
 import scipy.sparse as sp
 
-from .terms import FIELDS
+from ..equations.statement import FIELDS
 
 # The smallest degree for which the P_N–P_{N−2} density space is non-trivial
 # after the zero-mean constraint and every field keeps interior freedom.
@@ -25,6 +29,15 @@ def check_N(N, name: str = "N") -> int:
     return positive_int(name, N, minimum=MIN_N)
 
 
+def check_kx(kx) -> float:
+    """A finite real streamwise wavenumber (either sign)."""
+    from .._validation import real_array
+    arr = real_array("kx", kx)
+    if arr.ndim:
+        raise ValueError(f"kx must be a single real number, got {kx!r}")
+    return float(arr)
+
+
 @dataclass
 class Pencil:
     method: str
@@ -34,6 +47,8 @@ class Pencil:
     sizes: dict                  # field -> number of free unknowns
     _evaluate: Callable = field(repr=False)
     field_scale: dict = field(default_factory=lambda: {f: 1.0 for f in FIELDS})
+    kx: float = 0.0
+    _coefficients: Callable | None = field(default=None, repr=False)
 
     @property
     def size(self) -> int:
@@ -62,3 +77,45 @@ class Pencil:
         z = np.asarray(z).reshape(self.size, -1)
         sl = self.offsets()
         return self._evaluate({f: z[sl[f]] for f in FIELDS}, np.atleast_1d(np.asarray(y, float)))
+
+    def coefficients(self, z: np.ndarray) -> dict:
+        """Chebyshev-T coefficients (in x = 2y) of each field for eigenvector(s)
+        ``z``: arrays of shape (degree + 1, m)."""
+        z = np.asarray(z).reshape(self.size, -1)
+        sl = self.offsets()
+        return self._coefficients({f: z[sl[f]] for f in FIELDS})
+
+
+@dataclass
+class PencilFamily:
+    """A(k_x) = Σ_b (i k_x)^b parts[b] and B for one base state and N.
+
+    ``streamwise`` families (φ' unconstrained) serve every k_x ≠ 0; the k_x = 0
+    family has the zero-mean density and only the b = 0 part."""
+
+    method: str
+    N: int
+    parts: dict
+    B: object
+    sizes: dict
+    _evaluate: Callable = field(repr=False)
+    streamwise: bool = False
+    field_scale: dict = field(default_factory=lambda: {f: 1.0 for f in FIELDS})
+    _coefficients: Callable | None = field(default=None, repr=False)
+
+    def operator(self, kx: float):
+        kx = check_kx(kx)
+        if (kx != 0) != self.streamwise:
+            raise ValueError(f"this {'streamwise' if self.streamwise else 'k_x = 0'} family cannot give kx={kx!r}")
+        A = None
+        for b, Ab in self.parts.items():
+            term = Ab if b == 0 else (1j * kx) ** b * Ab
+            A = term if A is None else A + term
+        if A is None:
+            A = sp.csr_matrix(self.B.shape) if sp.issparse(self.B) else np.zeros(self.B.shape)
+        return A
+
+    def pencil(self, kx: float = 0.0) -> Pencil:
+        kx = check_kx(kx)
+        return Pencil(self.method, self.N, self.operator(kx), self.B, self.sizes, self._evaluate,
+                      field_scale=self.field_scale, kx=kx, _coefficients=self._coefficients)

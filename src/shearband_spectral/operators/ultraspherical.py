@@ -2,21 +2,32 @@
 well-conditioned ultraspherical (Olver–Townsend) tau method.  The default
 wall-bounded discretization.
 
+The operator is assembled from the generated linear terms
+(``equations.linear_terms``) about any x-independent base state, for any
+streamwise wavenumber k_x: A(k_x) = Σ_b (i k_x)^b A_b, each A_b built once so
+that a sweep in k_x only re-adds three sparse matrices.  A coefficient that
+varies across the channel (the base flow u0 = y advecting a k_x ≠ 0
+perturbation; any coefficient of a banded base state) enters through the
+banded multiplication operator of ``discretization.ultraspherical``.
+
 Fields are T-series in x = 2y: u', v', T' of degree N; the density φ' of
 degree N − 2 (the P_N–P_{N−2} pair, for the reasons given in
 ``operators.collocation``).  Each equation is written in the C^(K) basis with K
 its highest derivative order (K = 1 for continuity, 2 for the others), so
-every block is banded and entries stay O(N) instead of O(N^{2K}); we measured
-the leading eigenvalues to stay at the 1e-13 level up to N = 512 with a
-shift-invert solve (docs/accuracy.md).
+every block is banded and entries stay O(N) instead of O(N^{2K}); the leading
+eigenvalues stay at the 1e-13 level up to N = 4096 with a shift-invert solve
+(docs/accuracy.md).
 
 * Boundary conditions (u' = v' = 0, ∂T'/∂y = 0 at y = ±1/2) are built into
   the trial basis (Shen's banded recombinations of T_n, which satisfy them
   exactly); those equations drop their two highest rows (the tau rows).
-* Mass: ∫φ' dy = 0 is built in the same way (ψ_n = T_n + α_n T_{n−2}),
+* Mass at k_x = 0: ∫φ' dy = 0 is built in the same way (ψ_n = T_n + α_n T_{n−2}),
   and continuity drops its row 0.  For even N this loses nothing: the mean
-  of the continuity equation is ω∫φ' + φ0[v'] = 0 identically, a combination of
-  the kept rows.  It excludes the mean-density mode (see collocation).
+  of the continuity equation is ω∫φ' + [flux] = 0 identically, a combination of
+  the kept rows.  It excludes the mean-density mode (see collocation).  At
+  k_x ≠ 0 the mean of φ' over a cross-section is not conserved (mass moves
+  along x), the long-wave density mode is physics, and φ' spans all of
+  P_{N−2} with continuity keeping its rows 0..N − 2.
 
 The result is a regular pencil A z = ω B z with B nonsingular: no infinite
 eigenvalues and no spurious ω = 0.
@@ -28,8 +39,8 @@ import scipy.sparse as sp
 from numpy.polynomial import chebyshev as C
 
 from ..discretization import ultraspherical as us
-from .pencil import Pencil, check_N
-from .terms import FIELDS, active_terms
+from ..equations.evaluate import linear_terms
+from .pencil import FIELDS, PencilFamily, check_N
 
 BC_ORDER = {"u": 0, "v": 0, "T": 1}          # Dirichlet, Dirichlet, Neumann
 LEVEL = {"phi": 1, "u": 2, "v": 2, "T": 2}   # basis C^(K) of each equation
@@ -59,33 +70,78 @@ def _mean_free_lift(M: int) -> sp.csr_matrix:
     return sp.csr_matrix((vals, (rows, np.concatenate([cols, cols[n >= 2]]))), shape=(M, M - 3))
 
 
-def ultraspherical_pencil(state, N: int) -> Pencil:
-    """Assemble (A, B) (sparse CSR) for a scalar USF, Chebyshev degree N."""
+def _full_density_lift(M: int) -> sp.csr_matrix:
+    """(M × (M−2)): φ' of degree N − 2 = M − 3, no constraint (k_x ≠ 0)."""
+    return sp.identity(M, format="csr")[:, : M - 2]
+
+
+def _term_operator(M: int, term) -> sp.csr_matrix:
+    """coefficient(y) ∂^n/∂y^n from T coefficients into the equation's C^(K)."""
+    K = LEVEL[term.equation]
+    D = us.operator(M, term.y_order, K)
+    if term.constant:
+        return term.coefficient * D
+    return (us.multiplication(M, term.coefficient.coefficients, K) @ D).tocsr()
+
+
+def ultraspherical_family(state, N: int, streamwise: bool) -> PencilFamily:
+    """The k_x-polynomial parts A_b and B for a scalar base state, degree N.
+    ``streamwise``: the k_x ≠ 0 structure (φ' unconstrained) instead of the
+    k_x = 0 one (zero-mean φ')."""
     N = check_N(N)
-    if not state.scalar:
-        raise ValueError(f"the wall-bounded operator needs a single state (scalar phi, e, H), got shape {state.shape}")
     M = N + 1
-    lift = {"phi": _mean_free_lift(M), **{f: _bc_lift(M, o) for f, o in BC_ORDER.items()}}
-    lift_sp = lift
-    rows = {"phi": slice(1, M - 2), "u": slice(0, M - 2), "v": slice(0, M - 2), "T": slice(0, M - 2)}
-
-    H2 = float(state.H) ** -2
-    blocks = {}
-    for t in active_terms(state):
-        coef = float(t.coefficient(state)) * (H2 if t.diffusive else 1.0)
-        op = coef * us.operator(M, t.order, LEVEL[t.equation])
-        key = (t.equation, t.field)
+    phi_lift = _full_density_lift(M) if streamwise else _mean_free_lift(M)
+    lift = {"phi": phi_lift, **{f: _bc_lift(M, o) for f, o in BC_ORDER.items()}}
+    rows = {"phi": slice(0 if streamwise else 1, M - 2), "u": slice(0, M - 2), "v": slice(0, M - 2),
+            "T": slice(0, M - 2)}
+    blocks: dict = {}
+    for t in linear_terms(state):
+        if t.kx_power and not streamwise:
+            continue
+        op = _term_operator(M, t)
+        key = (t.kx_power, t.equation, t.field)
         blocks[key] = op if key not in blocks else blocks[key] + op
-    A = sp.bmat([[(blocks[(r, c)][rows[r]] @ lift_sp[c]) if (r, c) in blocks else None for c in FIELDS]
-                 for r in FIELDS], format="csr")
-    B = sp.block_diag([us.convert(M, 0, LEVEL[f])[rows[f]] @ lift_sp[f] for f in FIELDS], format="csr")
+    powers = sorted({b for b, _, _ in blocks})
+    parts = {}
+    for b in powers:
+        parts[b] = sp.bmat([[(blocks[(b, r, c)][rows[r]] @ lift[c]) if (b, r, c) in blocks else None
+                             for c in FIELDS] for r in FIELDS], format="csr")
     sizes = {f: lift[f].shape[1] for f in FIELDS}
-    if A.shape != B.shape:
-        raise AssertionError("pencil blocks are inconsistent")  # every block row has a diagonal term
+    n = sum(sizes.values())
+    for b in powers:          # bmat drops all-empty block rows/columns: pad to the full size
+        if parts[b].shape != (n, n):
+            parts[b] = _padded(blocks, b, rows, lift, sizes)
+    B = sp.block_diag([us.convert(M, 0, LEVEL[f])[rows[f]] @ lift[f] for f in FIELDS], format="csr")
+    if B.shape != (n, n):
+        raise AssertionError("pencil blocks are inconsistent")
 
-    def evaluate(parts, yq):
+    def evaluate(parts_, yq):
         x = 2.0 * yq
-        return {f: C.chebval(x, lift[f] @ parts[f]).T.reshape(len(yq), -1) for f in FIELDS}
+        return {f: C.chebval(x, lift[f] @ parts_[f]).T.reshape(len(yq), -1) for f in FIELDS}
 
-    return Pencil("ultraspherical", N, A, B, sizes, evaluate,
-                  field_scale={"phi": float(state.phi), "u": 1.0, "v": 1.0, "T": float(state.T0)})
+    def coefficients(parts_):
+        return {f: np.asarray(lift[f] @ parts_[f]) for f in FIELDS}
+
+    return PencilFamily("ultraspherical", N, parts, B, sizes, evaluate, streamwise=streamwise,
+                        field_scale=_field_scale(state), _coefficients=coefficients)
+
+
+def _padded(blocks, b, rows, lift, sizes):
+    out = [[sp.csr_matrix((sizes[r], sizes[c])) for c in FIELDS] for r in FIELDS]
+    for i, r in enumerate(FIELDS):
+        for j, c in enumerate(FIELDS):
+            if (b, r, c) in blocks:
+                out[i][j] = blocks[(b, r, c)][rows[r]] @ lift[c]
+    return sp.bmat(out, format="csr")
+
+
+def _field_scale(state) -> dict:
+    """Natural size of each field (φ0 for φ', T0 for T', 1 for u', v')."""
+    phi0, T0 = state.scales() if hasattr(state, "scales") else (float(state.phi), float(state.T0))
+    return {"phi": phi0, "u": 1.0, "v": 1.0, "T": T0}
+
+
+def ultraspherical_pencil(state, N: int, kx: float = 0.0):
+    """Assemble (A, B) (sparse CSR) for a scalar base state at streamwise
+    wavenumber k_x, Chebyshev degree N."""
+    return ultraspherical_family(state, N, streamwise=(kx != 0)).pencil(kx)

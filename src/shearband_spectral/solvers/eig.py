@@ -21,8 +21,13 @@ import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
 
-def _dtype(sigma):
-    return complex if np.iscomplexobj(sigma) and np.imag(sigma) != 0 else float
+def _dtype(sigma, *mats):
+    """complex when the shift or any matrix is complex (k_x ≠ 0), else real
+    (real LAPACK/SuperLU is several times faster)."""
+    if (np.iscomplexobj(sigma) and np.imag(sigma) != 0) or any(np.iscomplexobj(m.data if sp.issparse(m) else m)
+                                                                for m in mats):
+        return complex
+    return float
 
 
 def _equilibrated(pencil):
@@ -49,7 +54,7 @@ def _factor(pencil, A, B, sigma):
     no fill) — measured flat at 1e-13 on the leading eigenvalue up to
     N = 4096, where the default COLAMD order with threshold pivoting loses
     three digits.  Dense pencils (collocation): LAPACK getrf."""
-    dtype = _dtype(sigma)
+    dtype = _dtype(sigma, A, B)
     M = A.astype(dtype) - sigma * B.astype(dtype)
     if pencil.sparse:
         perm = _interleaving(pencil)
@@ -66,7 +71,7 @@ def dense_eigs(pencil, sigma: complex = 0.0):
     Returns (ω, Z) with Z[:, i] the eigenvector of ω[i]."""
     A, B, c = _equilibrated(pencil)
     solve = _factor(pencil, A, B, sigma)
-    W = solve(B.toarray().astype(_dtype(sigma)))
+    W = solve(B.toarray().astype(_dtype(sigma, A, B)))
     nu, Z = sla.eig(W, check_finite=False)
     keep = nu != 0
     return sigma + 1.0 / nu[keep], c[:, None] * Z[:, keep]
@@ -77,8 +82,8 @@ def sparse_eigs(pencil, k: int, sigma: complex = 0.0, *, tol: float = 0.0, maxit
     n = pencil.size
     if k >= n - 1:
         raise ValueError(f"k={k} must be smaller than the problem size minus one ({n - 1}); use the dense solve")
-    dtype = _dtype(sigma)
     A, B, c = _equilibrated(pencil)
+    dtype = _dtype(sigma, A, B)
     solve = _factor(pencil, A, B, sigma)
     Bd = B.astype(dtype)
     W = spla.LinearOperator((n, n), matvec=lambda x: solve(Bd @ x), dtype=dtype)

@@ -1,11 +1,21 @@
-"""``solve``: the wall-bounded eigenproblem of the USF, checked.
+"""``solve``: the wall-bounded eigenproblem of a base state, checked.
 
-Every solve (1) computes at N and at a second resolution N_check and keeps
-only the eigenvalues that agree (``solvers.resolution``), (2) labels each kept
-mode with its β from the eigenfunction (``solvers.identify``) and (3) compares
-the leading modes with the analytic L1 eigenvalues of that β
-(``operators.reduced``), recording the worst relative difference; above
-``crosscheck_tol`` it warns and marks the result.
+Every solve
+
+1. computes at N and at a second resolution N_check and keeps the eigenvalues
+   that agree to within max(resolution_tol, the method's round-off floor)
+   (``solvers.resolution``);
+2. labels every kept mode — at k_x = 0 an L1 mode with its β or a wall mode
+   (``solvers.families``, β read off the eigenfunction by ``identify``), its
+   parity; at k_x ≠ 0 stationary or travelling (``solvers.symmetry``);
+3. cross-checks it: at k_x = 0 against the exact spectrum (L1 and the boundary
+   determinant), at k_x ≠ 0 against a second discretization solved at the same
+   N; and counts the reference modes less stable than the reported leading
+   one that the solve lacks;
+4. recovers such missing modes (shift-invert at each; a finer grid when their
+   β needs one) or refuses with ``UnresolvedModesError``: a more stable mode is
+   never returned as the leading one.
+A check that still fails is marked (``crosscheck_ok``) and warned about.
 """
 from __future__ import annotations
 
@@ -14,23 +24,33 @@ import warnings
 import numpy as np
 
 from .._validation import positive_int
-from ..operators.collocation import collocation_pencil
-from ..operators.pencil import check_N
-from ..operators.reduced import dispersion_parts, homogeneous_modes, reduced_eigenvalues
-from ..operators.ultraspherical import ultraspherical_pencil
-from ..physics.base_state import USF
+from ..operators.collocation import collocation_family
+from ..operators.pencil import check_kx, check_N
+from ..operators.reduced import dispersion_parts
+from ..operators.ultraspherical import ultraspherical_family
 from .eig import dense_eigs, sparse_eigs
+from .families import match, missing as missing_exact, resolvable_beta
 from .identify import identify_modes
-from .resolution import drift_ratios
+from .resolution import drift_ratios, roundoff_floor
 from .spectrum import Spectrum
+from .symmetry import parity as parity_of, streamwise_class
 
-BUILDERS = {"ultraspherical": ultraspherical_pencil, "collocation": collocation_pencil}
+FAMILIES = {"ultraspherical": ultraspherical_family, "collocation": collocation_family}
 DEDALUS_METHODS = ("dedalus", "dedalus-sparse")
-METHODS = tuple(BUILDERS) + DEDALUS_METHODS
+METHODS = tuple(FAMILIES) + DEDALUS_METHODS
+MAX_REFINE = 4096          # the largest N a solve refines to on its own
+MATCH_TOL = 1e-6           # relative distance within which a mode *is* a reference mode
+SECOND_METHOD = {"ultraspherical": "collocation", "collocation": "ultraspherical",
+                 "dedalus": "ultraspherical", "dedalus-sparse": "ultraspherical"}
 
 
 class CrossCheckWarning(UserWarning):
-    """A solve disagrees with the analytic L1 reduction beyond its tolerance."""
+    """A solve disagrees with its reference (exact spectrum, second method)."""
+
+
+class UnresolvedModesError(ValueError):
+    """Reference modes less stable than the leading one could not be resolved:
+    the solve refuses rather than report a more stable mode as leading."""
 
 
 def rate_scale(state) -> float:
@@ -39,36 +59,64 @@ def rate_scale(state) -> float:
     return float(dispersion_parts(state, 1)["a30"])
 
 
-def reference_eigenvalues(state, omega: np.ndarray, beta: np.ndarray) -> np.ndarray:
-    """The L1 eigenvalue of mode β nearest each ω (β = 0: the β = 0 block)."""
-    ref = np.empty(omega.shape, dtype=complex)
-    for b in np.unique(beta):
-        sel = beta == b
-        cand = homogeneous_modes(state)[-1:] if b == 0 else reduced_eigenvalues(state, int(b))
-        ref[sel] = cand[np.argmin(np.abs(omega[sel, None] - cand[None, :]), axis=1)]
-    return ref
+def minimum_N(beta: int) -> int:
+    """Smallest Chebyshev degree that resolves mode β to near round-off
+    (about 2.5 points per half-wavelength beyond a base of 24)."""
+    return int(np.ceil(24 + 2.5 * beta))
 
 
 def _check_state(state):
+    from ..physics.base_state import USF
     if not isinstance(state, USF):
         raise ValueError(f"state must be a USF, got {type(state).__name__}")
     if not state.scalar:
         raise ValueError(f"solve needs a single state (scalar phi, e, H), got shape {state.shape}")
 
 
-def _eigs(method, state, N, k, sigma):
+def _eigs(method, state, N, k, sigma, kx):
+    """(modes, eigenvalues, eigenvectors) of one discretization."""
     if method in DEDALUS_METHODS:
         from ..operators.dedalus_form import dedalus_eigs  # imports Dedalus lazily
-        return dedalus_eigs(state, N, k=k, sigma=sigma, sparse=(method == "dedalus-sparse" or k is not None))
-    pencil = BUILDERS[method](state, N)
+        modes, lam, Z = dedalus_eigs(state, N, k=k, sigma=sigma, kx=kx,
+                                     sparse=(method == "dedalus-sparse" or k is not None))
+        modes.field_scale = {"phi": float(state.phi), "u": 1.0, "v": 1.0, "T": float(state.T0)}
+        return modes, lam, Z
+    pencil = FAMILIES[method](state, N, streamwise=(kx != 0)).pencil(kx)
     lam, Z = dense_eigs(pencil, sigma) if k is None else sparse_eigs(pencil, k, sigma)
     return pencil, lam, Z
 
 
+def _sorted(lam, Z=None):
+    order = np.lexsort((-lam.imag, -lam.real))
+    return (lam[order], Z[:, order]) if Z is not None else lam[order]
+
+
+def _resolved(method, state, N, N2, k, sigma, kx, tol, drift_floor):
+    """Eigenpairs at N that the N2 computation reproduces."""
+    modes, lam, Z = _eigs(method, state, N, k, sigma, kx)
+    _, mu, _ = _eigs(method, state, N2, None if k is None else k + 4, sigma, kx)
+    lam, Z = _sorted(lam, Z)
+    _, near = drift_ratios(lam, _sorted(mu), drift_floor)
+    keep = near <= tol
+    return modes, lam[keep], Z[:, keep], near[keep], int(np.count_nonzero(~keep))
+
+
+def _shift(target, scale):
+    """The shift, never exactly on an eigenvalue: an LU singular to round-off
+    (a target equal to an exact ω, σ = 0 on the neutral curve) ruins the
+    neighbouring modes.  Default: a little to the unstable side of the neutral
+    line, where the leading modes of the USF lie."""
+    sigma = 1e-3 * scale if target is None else complex(target)
+    sigma = complex(sigma) + 1e-7 * max(abs(sigma), scale)
+    return sigma.real if sigma.imag == 0 else sigma
+
+
 def solve(state, N: int = 64, method: str = "ultraspherical", k: int | None = None, target=None, *,
-          N_check: int | None = None, resolution_tol: float = 1e-8, crosscheck_tol: float = 1e-8,
-          min_purity: float = 0.9, n_check: int = 6) -> Spectrum:
-    """Eigenvalues of the wall-bounded problem (eq. matevp) for a USF.
+          kx: float = 0.0, N_check: int | None = None, resolution_tol: float = 1e-8,
+          crosscheck_tol: float = 1e-8, n_check: int = 6, recover: bool = True,
+          crosscheck: bool = True, min_purity=None) -> Spectrum:
+    """Eigenvalues of the wall-bounded problem (eq. matevp, and its k_x ≠ 0
+    generalisation) for a USF, resolution-checked, labelled and cross-checked.
 
     Parameters
     ----------
@@ -77,113 +125,243 @@ def solve(state, N: int = 64, method: str = "ultraspherical", k: int | None = No
     N : int
         Chebyshev degree (N + 1 nodes or coefficients), at least 8.
     method : {"ultraspherical", "collocation", "dedalus", "dedalus-sparse"}
-        Discretization.  "ultraspherical" (default) is sparse and well
-        conditioned; "collocation" is Chebyshev collocation on grids (its
-        round-off grows like N^4); the Dedalus paths need Dedalus installed.
+        Discretization (see ``operators``); the Dedalus paths need Dedalus.
     k : int, optional
         Compute only the k modes nearest ``target`` (sparse shift-invert);
         default: the whole spectrum (dense).
     target : complex, optional
-        Shift σ (default 1e-3 a30, just on the unstable side of the neutral
-        line, where the leading modes of the USF lie; shift-inverted solves
-        are most accurate near σ).
+        Shift σ (default 1e-3 a30, just on the unstable side of the neutral line).
+    kx : float
+        Streamwise wavenumber (perturbations ∝ exp(i k_x x + ω t)); 0 is the
+        paper's streamwise-independent problem.
     N_check : int, optional
         Second resolution of the resolution check (default N + max(8, N // 2)).
     resolution_tol : float
-        Largest nearest-drift ratio kept.
-    min_purity : float
-        Modes whose eigenfunction puts less than this share of its energy in
-        one β are not resolved sin/cos shapes and are rejected too.
+        Largest nearest-drift ratio kept (raised to the method's round-off
+        floor at N_check where that is larger, ``resolution.roundoff_floor``).
     crosscheck_tol : float
-        Largest relative difference to L1 on the ``n_check`` leading modes
-        before a ``CrossCheckWarning``.
+        Largest relative difference to the reference on the ``n_check``
+        leading modes before a ``CrossCheckWarning``; also the matching
+        tolerance of the family labels.
+    recover : bool
+        Recover missing reference modes (shift-invert, finer grid) instead of
+        reporting them missing; if they cannot be recovered the solve raises
+        ``UnresolvedModesError``.
+    crosscheck : bool
+        k_x ≠ 0 only: also solve with a second discretization (the reference).
+    min_purity : ignored
+        Accepted for compatibility; no resolved mode is dropped for its shape.
     """
     _check_state(state)
     if method not in METHODS:
         raise ValueError(f"method must be one of {list(METHODS)}, got {method!r}")
     N = check_N(N)
+    kx = check_kx(kx)
     N2 = check_N(N_check if N_check is not None else N + max(8, N // 2), "N_check")
     if N2 <= N:
         raise ValueError(f"N_check must exceed N={N}, got {N2}")
     if k is not None:
         k = positive_int("k", k, minimum=1)
+    n_check = positive_int("n_check", n_check, minimum=1)
     scale = rate_scale(state)
     floor = 1e-6 * scale          # |ω| below this is judged absolutely in the cross-check
     drift_floor = 1e-3 * scale    # ... and below this in the resolution check
-    # The shift must not sit on an eigenvalue: an LU singular to round-off
-    # (e.g. a target equal to the exact dominant ω, or σ = 0 on the neutral
-    # curve) ruins the neighbouring modes.  Default: a little to the unstable
-    # side of the neutral line; any target is moved by 1e-7 of the rate scale.
-    sigma = 1e-3 * scale if target is None else complex(target)
-    sigma = complex(sigma) + 1e-7 * max(abs(sigma), scale)
-    if sigma.imag == 0:
-        sigma = sigma.real
+    sigma = _shift(target, scale)
+    drift_tol = max(float(resolution_tol), roundoff_floor(method, N2))
     kk = None if k is None else k + max(4, k // 2)
-    pencil, lam, Z = _eigs(method, state, N, kk, sigma)
-    _, mu, _ = _eigs(method, state, N2, None if kk is None else kk + 4, sigma)
-    order = np.lexsort((-lam.imag, -lam.real))
-    lam, Z = lam[order], Z[:, order]
-    mu = mu[np.lexsort((-mu.imag, -mu.real))]
-    _, near = drift_ratios(lam, mu, drift_floor)
-    keep = near <= resolution_tol
-    rejected = int(np.count_nonzero(~keep))
-    lam, Z, near = lam[keep], Z[:, keep], near[keep]
-    beta, purity, fields = identify_modes(pencil, Z)
-    sel = np.nonzero(purity >= min_purity)[0]
-    rejected += int(purity.size - sel.size)
-    if k is not None and sel.size > k:
-        sel = sel[np.sort(np.argsort(np.abs(lam[sel] - sigma), kind="stable")[:k])]
-    lam, Z, near, beta, purity = lam[sel], Z[:, sel], near[sel], beta[sel], purity[sel]
-    fields = {f: v[:, sel] for f, v in fields.items()}
-
-    ref = reference_eigenvalues(state, lam, beta)
-    rel = np.abs(lam - ref) / np.maximum(np.abs(ref), floor)
-    worst = float(rel[:n_check].max()) if lam.size else np.inf
-    missing = _missing_leading(state, lam, N, floor) if k is None else 0
-    ok = bool(worst <= crosscheck_tol and missing == 0)
+    modes, lam, Z, near, rejected = _resolved(method, state, N, N2, kk, sigma, kx, drift_tol, drift_floor)
+    notes: list = []
+    # identity (which exact mode is it?) is judged more loosely than accuracy
+    # (how close is it?): a mode 1e-7 off its L1 value is that mode, inaccurate
+    ctx = dict(method=method, state=state, N=N, N2=N2, sigma=sigma, kx=kx, drift_tol=drift_tol,
+               drift_floor=drift_floor, floor=floor, tol=float(crosscheck_tol), k=k,
+               match_tol=max(MATCH_TOL, 100.0 * float(crosscheck_tol)))
+    labels = _labels(ctx, modes, lam, Z)
+    if kx == 0:
+        miss, at_acc = missing_exact(state, lam, N, ctx["match_tol"], floor)
+        reference_name = "exact: L1 + boundary determinant"
+    else:
+        ref_lam, reference_name = _method_reference(ctx) if crosscheck else (None, "none")
+        miss, at_acc = _missing_from(ref_lam, lam, ctx["match_tol"], floor), False
+        labels = _compare(labels, lam, ref_lam, floor)
+    if k is not None and lam.size > k:          # the k kept modes nearest the target
+        sel = np.sort(np.argsort(np.abs(lam - sigma), kind="stable")[:k])
+        lam, Z, near = lam[sel], Z[:, sel], near[sel]
+        labels = {key: v[sel] for key, v in labels.items()}
+    if k is not None:
+        miss = _inside_window(miss, lam, sigma)
+    if miss and recover:
+        lam, Z, near, labels, miss, got = _recover(ctx, modes, lam, Z, near, labels, miss)
+        if got:
+            notes.append(f"recovered {got} missing mode(s) by shift-invert at N={N}")
+        if kx == 0 and miss and not at_acc:
+            need = max((minimum_N(b) for _, b in miss if b is not None), default=0)
+            if N < need <= MAX_REFINE:
+                notes.append(f"refined from N={N} to N={need}: mode beta={max(b for _, b in miss if b is not None)} "
+                             f"needs it")
+                spec = solve(state, need, method, k, target, kx=kx, resolution_tol=resolution_tol,
+                             crosscheck_tol=crosscheck_tol, n_check=n_check, recover=True, crosscheck=crosscheck)
+                spec.notes = notes + spec.notes
+                spec.N_requested = N
+                return spec
+        if miss or at_acc:
+            raise UnresolvedModesError(_refusal(state, method, N, kx, miss, at_acc))
+    rel = labels["relative_difference"]
+    worst = float(np.max(rel[:n_check])) if lam.size else np.inf
+    if kx != 0 and not crosscheck:
+        worst = np.nan
+    nmiss = len(miss) + int(at_acc)
+    ok = bool(lam.size and (worst <= crosscheck_tol or (kx != 0 and not crosscheck)) and nmiss == 0
+              and not np.any(labels["family"][:n_check] == "unmatched"))
     if not ok:
-        why = (f"leading modes differ from L1 by {worst:.3g} (> {crosscheck_tol:g})" if worst > crosscheck_tol
-               else f"{missing} L1 mode(s) less stable than the reported leading one were not resolved")
-        warnings.warn(f"{method} solve of {state!r} at N={N}: {why}; treat these eigenvalues with care",
+        why = (f"{nmiss} reference mode(s) less stable than the reported leading one were not resolved" if nmiss
+               else "no mode was resolved" if not lam.size
+               else f"leading modes differ from the reference ({reference_name}) by {worst:.3g} "
+                    f"(> {crosscheck_tol:g})")
+        warnings.warn(f"{method} solve of {state!r} at N={N}, kx={kx:g}: {why}; treat these eigenvalues with care",
                       CrossCheckWarning, stacklevel=2)
-    scale_vec = _normalisation(fields)
-    return Spectrum(state=state, method=method, N=N, N_check=N2, eigenvalues=lam, beta=beta, purity=purity,
-                    reference=ref, relative_difference=rel, crosscheck=worst, crosscheck_ok=ok,
-                    crosscheck_tol=crosscheck_tol, rejected=rejected, drift=near, target=sigma, k=k, missing=missing,
-                    _vectors=Z, _pencil=pencil, _scale=scale_vec)
+    return Spectrum(state=state, method=method, N=N, N_check=N2, eigenvalues=lam, beta=labels["beta"],
+                    purity=labels["purity"], reference=labels["reference"], relative_difference=rel,
+                    crosscheck=worst if nmiss == 0 else np.inf, crosscheck_ok=ok, crosscheck_tol=crosscheck_tol,
+                    rejected=rejected, drift=near, target=sigma, k=k, missing=nmiss, kx=kx,
+                    family=labels["family"], beta_determined=labels["beta_determined"], parity=labels["parity"],
+                    crosscheck_reference=reference_name, drift_tol=drift_tol, N_requested=N, notes=notes,
+                    _vectors=Z, _pencil=modes, _scale=_normalisation(modes, Z))
 
 
-def _missing_leading(state, lam, N, floor) -> int:
-    """How many L1 eigenvalues (β = 0..N/3, the resolvable range) are less
-    stable than the reported leading one but absent from the spectrum: a
-    rejected or lost near-neutral mode must never leave a more stable mode
-    posing as the dominant one."""
-    if lam.size == 0:
-        return 1
-    from ..operators.reduced import eigenvalues_at_wavenumber
-    betas = np.arange(1, max(2, N // 3) + 1)
-    ref = eigenvalues_at_wavenumber(state, np.pi * betas / float(state.H)).ravel()
-    ref = np.concatenate([ref, homogeneous_modes(state)[-1:]])
-    above = ref[ref.real > lam[0].real + floor]
-    if above.size == 0:
-        return 0
-    dist = np.min(np.abs(above[:, None] - lam[None, :]), axis=1)
-    return int(np.count_nonzero(dist > 1e-6 * np.maximum(np.abs(above), floor)))
+# ---- labels and references ---------------------------------------------------------------
+
+def _labels(ctx, modes, lam, Z) -> dict:
+    scale = getattr(modes, "field_scale", None)
+    beta_ef, share = identify_modes(modes, Z, scale)
+    coeffs = modes.coefficients(Z) if Z.shape[1] else {}
+    if ctx["kx"] == 0:
+        family, beta, det, ref, rel = match(ctx["state"], lam, beta_ef, share, ctx["N"], ctx["match_tol"],
+                                            ctx["floor"])
+        par = parity_of(coeffs, scale) if Z.shape[1] else np.zeros(0, dtype=object)
+    else:
+        m = lam.size
+        family = np.full(m, "streamwise", dtype=object)
+        beta, det = np.full(m, -1), np.zeros(m, dtype=bool)
+        ref, rel = np.full(m, np.nan + 0j), np.full(m, np.nan)
+        par = streamwise_class(lam, ctx["tol"], ctx["floor"])
+    return {"family": family, "beta": beta, "beta_determined": det, "reference": ref,
+            "relative_difference": rel, "purity": share, "parity": par}
 
 
-def _normalisation(fields) -> np.ndarray:
-    """Per-mode divisor making φ'(−1/2) = 1 (T'(−1/2) = 1 when φ' ≡ 0), from
-    the eigenfunctions on the identification grid (row 0 is y = −1/2)."""
-    size = {f: np.max(np.abs(v), axis=0) if v.size else np.zeros(v.shape[1]) for f, v in fields.items()}
+def _method_reference(ctx):
+    """The second discretization's resolved eigenvalues at the same N."""
+    other = SECOND_METHOD[ctx["method"]]
+    _, lam, _, _, _ = _resolved(other, ctx["state"], ctx["N"], ctx["N2"], None if ctx["k"] is None else ctx["k"] + 8,
+                                ctx["sigma"], ctx["kx"], max(ctx["drift_tol"], roundoff_floor(other, ctx["N2"])),
+                                ctx["drift_floor"])
+    return lam, f"method: {other} at N={ctx['N']}"
+
+
+def _compare(labels, lam, ref_lam, floor):
+    if ref_lam is None or not lam.size:
+        return labels
+    if not ref_lam.size:
+        labels["relative_difference"] = np.full(lam.size, np.inf)
+        return labels
+    j = np.argmin(np.abs(lam[:, None] - ref_lam[None, :]), axis=1)
+    labels["reference"] = ref_lam[j]
+    labels["relative_difference"] = np.abs(lam - ref_lam[j]) / np.maximum(np.abs(ref_lam[j]), floor)
+    return labels
+
+
+def _missing_from(ref_lam, lam, tol, floor):
+    if ref_lam is None:
+        return []
+    top = lam[0].real if lam.size else -np.inf
+    out = []
+    for w in ref_lam[ref_lam.real > top + floor]:
+        if not lam.size or np.min(np.abs(lam - w) / np.maximum(np.abs(w), floor)) > tol:
+            out.append((complex(w), None))
+    return out
+
+
+def _inside_window(miss, lam, sigma):
+    """For a k-mode solve: only reference modes inside the searched disc count."""
+    if not lam.size:
+        return miss
+    radius = np.max(np.abs(lam - sigma))
+    return [(w, b) for w, b in miss if abs(w - sigma) <= radius]
+
+
+def _recover(ctx, modes, lam, Z, near, labels, miss):
+    """Shift-invert at every missing reference eigenvalue (same N, so the
+    eigenvectors belong to the same discretization)."""
+    got = 0
+    for w, _ in miss[:8]:
+        m2, l2, Z2, n2, _ = _resolved(ctx["method"], ctx["state"], ctx["N"], ctx["N2"], 4,
+                                      _shift(w, ctx["floor"] * 1e6), ctx["kx"], ctx["drift_tol"], ctx["drift_floor"])
+        if not l2.size:
+            continue
+        i = int(np.argmin(np.abs(l2 - w)))
+        if abs(l2[i] - w) > ctx["match_tol"] * max(abs(w), ctx["floor"]):
+            continue
+        if lam.size and np.min(np.abs(lam - l2[i])) <= 1e-12 * max(abs(w), ctx["floor"]):
+            continue
+        if Z2.shape[0] != Z.shape[0]:
+            continue          # not the same vector layout: cannot join this spectrum
+        lam = np.append(lam, l2[i])
+        Z = np.column_stack([Z, Z2[:, i]])
+        near = np.append(near, n2[i])
+        got += 1
+    lam, order = _sorted_index(lam)
+    Z, near = Z[:, order], near[order]
+    labels = _labels(ctx, modes, lam, Z)
+    if ctx["kx"] == 0:
+        miss, _ = missing_exact(ctx["state"], lam, ctx["N"], ctx["match_tol"], ctx["floor"])
+    else:
+        ref = np.array([w for w, _ in miss])
+        miss = _missing_from(ref, lam, ctx["match_tol"], ctx["floor"])
+    if ctx["k"] is not None:
+        miss = _inside_window(miss, lam, ctx["sigma"])
+    return lam, Z, near, labels, miss, got
+
+
+def _sorted_index(lam):
+    order = np.lexsort((-lam.imag, -lam.real))
+    return lam[order], order
+
+
+def _refusal(state, method, N, kx, miss, at_acc) -> str:
+    parts = []
+    if at_acc:
+        parts.append("the supremum of the growth rate over β is the accumulation point ω_∞ (β → ∞, "
+                     "see analysis.dominant.accumulation_point), which no grid resolves")
+    if miss:
+        desc = ", ".join(f"{w.real:.6g}{w.imag:+.3g}i" + (f" (beta={b}, needs N >= {minimum_N(b)})"
+                                                          if b is not None else "") for w, b in miss[:4])
+        parts.append(f"{len(miss)} less stable reference mode(s) not resolved: {desc}")
+    return (f"{method} solve of {state!r} at N={N}, kx={kx:g} cannot report its leading mode: "
+            + "; ".join(parts) + f" (this grid resolves beta <= {resolvable_beta(N)})")
+
+
+def _normalisation(modes, Z) -> np.ndarray:
+    """Per-mode divisor making φ'(−1/2) = 1 (T'(−1/2) = 1 when φ' vanishes
+    there)."""
+    if Z.shape[1] == 0:
+        return np.zeros(0, dtype=complex)
+    wall = modes.evaluate(Z, np.array([-0.5]))
+    grid = modes.evaluate(Z, np.linspace(-0.5, 0.5, 33))
+    size = {f: np.max(np.abs(v), axis=0) for f, v in grid.items()}
     total = sum(size.values())
-    use_phi = size["phi"] >= 1e-8 * total
-    return np.where(use_phi, fields["phi"][0], fields["T"][0]).astype(complex)
+    use_phi = np.abs(wall["phi"][0]) >= 1e-8 * total
+    return np.where(use_phi, wall["phi"][0], wall["T"][0]).astype(complex)
 
 
-def minimum_N(beta: int) -> int:
-    """Smallest Chebyshev degree that resolves mode β to near round-off
-    (about 2.5 points per half-wavelength beyond a base of 24)."""
-    return int(np.ceil(24 + 2.5 * beta))
+def reference_eigenvalues(state, omega: np.ndarray, beta: np.ndarray) -> np.ndarray:
+    """The L1 eigenvalue of mode β nearest each ω (β = 0: the thermal mode)."""
+    from ..operators.reduced import homogeneous_modes, reduced_eigenvalues
+    ref = np.empty(np.shape(omega), dtype=complex)
+    for b in np.unique(beta):
+        sel = beta == b
+        cand = homogeneous_modes(state)[-1:] if b == 0 else reduced_eigenvalues(state, int(b))
+        ref[sel] = cand[np.argmin(np.abs(np.asarray(omega)[sel, None] - cand[None, :]), axis=1)]
+    return ref
 
 
 def mode_eigenvalues(state, beta: int, N: int | None = None, method: str = "ultraspherical", **kw):
@@ -191,6 +369,7 @@ def mode_eigenvalues(state, beta: int, N: int | None = None, method: str = "ultr
     computed near L1's eigenvalues of that β with a sparse shift-invert solve.
 
     N defaults to the minimum that resolves β; a smaller N is an error naming it."""
+    from ..operators.reduced import reduced_eigenvalues
     beta = positive_int("beta", beta, minimum=1)
     need = minimum_N(beta)
     if N is None:
@@ -199,5 +378,6 @@ def mode_eigenvalues(state, beta: int, N: int | None = None, method: str = "ultr
         raise ValueError(f"N={N} is too small for mode beta={beta}: the minimum is N={need}")
     ref = reduced_eigenvalues(state, beta)
     target = ref[0].real
+    kw.setdefault("recover", False)
     spec = solve(state, N, method=method, k=kw.pop("k", 12), target=target, **kw)
     return spec.eigenvalues[spec.beta == beta], spec

@@ -1,5 +1,5 @@
-"""``Spectrum``: the physical eigenvalues of one wall-bounded solve and how
-they were checked."""
+"""``Spectrum``: the physical eigenvalues of one wall-bounded solve, what each
+mode is, and how every number was checked."""
 from __future__ import annotations
 
 from dataclasses import dataclass, field
@@ -9,35 +9,65 @@ import numpy as np
 
 @dataclass
 class Spectrum:
-    """Physical modes of the USF in a closed channel, least stable first.
+    """Resolved modes of a base state in the closed channel, least stable first.
 
     Attributes
     ----------
     eigenvalues : complex ndarray
-        Kept eigenvalues ω (resolution-checked), sorted by decreasing real part.
-        The mean-density mode (ω = 0) is excluded by construction.
+        Resolution-checked eigenvalues ω, sorted by decreasing real part.  At
+        k_x = 0 the mean-density mode (ω = 0) is excluded by construction.
+    kx : float
+        Streamwise wavenumber of the perturbations, exp(i k_x x + ω t).
+    family : str ndarray
+        What each mode is.  At k_x = 0: ``"L1"`` (a cos/sin mode of eq.
+        analyticalSol, with its β), ``"wall"`` (a zero of the boundary
+        determinant that is no cos/sin mode, ``operators.determinant``) or
+        ``"unmatched"`` (resolved, but equal to no exact eigenvalue: the
+        cross-check fails).  At k_x ≠ 0: ``"streamwise"`` (no exact family).
     beta : int ndarray
-        Mode number read from each eigenfunction (0: uniform T', the thermal
-        relaxation mode ω = −a30).
+        Mode number of an L1 mode (0: uniform T', the thermal relaxation
+        ω = −a30); −1 where not an L1 mode or not determined.
+    beta_determined : bool ndarray
+        False where several β share the eigenvalue to within the tolerance
+        (a flat spectrum near the accumulation point) and the eigenfunction
+        does not single one out.
     purity : ndarray
-        Share of the eigenfunction's energy in its β (1 for an exact mode).
+        Share of the eigenfunction's energy in its leading cos/sin shape
+        (1 for an exact L1 mode; small for wall modes and k_x ≠ 0 modes).
+        Diagnostic only: no mode is dropped for its shape.
+    parity : str ndarray
+        k_x = 0: "even" / "odd", the symmetry of φ' and T' under y → −y (u', v'
+        have the opposite one); β odd is "odd" (a band at one wall), β even
+        "even".  k_x ≠ 0: "stationary" (real ω, the mode is its own image under
+        the Couette centro-symmetry (x, y) → (−x, −y)) or "travelling" (a
+        complex pair ω, ω̄ mapped into each other).
     reference : complex ndarray
-        The L1 eigenvalue (eq. Qmat) of the identified β nearest each ω.
+        The exact eigenvalue each mode was compared with (L1 of its β or the
+        wall-mode zero at k_x = 0; the second discretization's nearest
+        eigenvalue at k_x ≠ 0); NaN where there is none.
     relative_difference : ndarray
         |ω − reference| / max(|reference|, floor) per mode.
     crosscheck : float
-        Worst ``relative_difference`` over the ``n_check`` leading modes.
+        Worst ``relative_difference`` over the ``n_check`` leading modes; inf
+        when nothing was resolved or an exact less-stable mode is missing.
+    crosscheck_reference : str
+        What the modes were compared with ("exact: L1 + boundary determinant",
+        or "method: <name> at N=<N>").
     crosscheck_ok : bool
-        ``crosscheck <= crosscheck_tol`` and no less stable L1 mode missing
-        (``missing == 0``); a ``CrossCheckWarning`` was issued otherwise.
+        ``crosscheck <= crosscheck_tol`` and ``missing == 0``; a
+        ``CrossCheckWarning`` was issued otherwise.
     missing : int
-        L1 eigenvalues (resolvable β) less stable than ``eigenvalues[0]`` that
-        the solve did not report (dense solves only; 0 for k-mode solves).
+        Reference eigenvalues less stable than ``eigenvalues[0]`` that this
+        solve did not resolve (after the recovery attempts in ``notes``).
     rejected : int
-        Eigenvalues discarded: not converged between N and N_check (resolution
-        check), or an eigenfunction that is no clean single-β shape.
+        Eigenvalues discarded by the resolution check (not converged between N
+        and N_check beyond the method's round-off floor).
     drift : ndarray
         Nearest drift ratio of each kept eigenvalue (Boyd).
+    drift_tol : float
+        The drift accepted: max(resolution_tol, the method's round-off floor at N_check).
+    notes : list of str
+        What the solve did beyond the plain path (recoveries, larger N).
     """
 
     state: object
@@ -57,6 +87,15 @@ class Spectrum:
     target: complex
     k: int | None
     missing: int = 0
+    kx: float = 0.0
+    family: np.ndarray = None
+    beta_determined: np.ndarray = None
+    parity: np.ndarray = None
+    crosscheck_reference: str = ""
+    drift_tol: float = np.nan
+    N_requested: int | None = None
+    notes: list = field(default_factory=list)
+    continues_from: list | None = None
     _vectors: np.ndarray = field(repr=False, default=None)
     _pencil: object = field(repr=False, default=None)
     _scale: np.ndarray = field(repr=False, default=None)
@@ -71,13 +110,21 @@ class Spectrum:
             raise ValueError("no eigenvalue survived the resolution check; increase N")
         return complex(self.eigenvalues[0])
 
+    @property
+    def phase_speed(self) -> np.ndarray:
+        """c = −Im ω / k_x of each mode (the perturbation ∝ exp(i k_x (x − c t)));
+        NaN at k_x = 0."""
+        if self.kx == 0:
+            return np.full(len(self), np.nan)
+        return -self.eigenvalues.imag / self.kx
+
     def eigenfunction(self, i: int):
         """Callable ``ef(y)`` -> {"phi", "u", "v", "T"} of mode ``i``.
 
         Phase and size are fixed reproducibly: the density perturbation equals
         1 at the lower wall, φ'(−1/2) = 1, as for φ1 cos(πβ(y + 1/2)) with φ1 = 1
-        (eq. analyticalSol); for the thermal β = 0 mode (φ' ≡ 0) T'(−1/2) = 1.
-        Evaluation is exact polynomial interpolation (Clenshaw or barycentric)."""
+        (eq. analyticalSol); where φ' vanishes at that wall (the thermal β = 0
+        mode), T'(−1/2) = 1.  Evaluation is exact polynomial interpolation."""
         if not 0 <= i < len(self):
             raise ValueError(f"mode index i must be in [0, {len(self)}), got {i!r}")
         z = self._vectors[:, i] / self._scale[i]
@@ -90,12 +137,24 @@ class Spectrum:
 
         return ef
 
+    def rows(self) -> list[dict]:
+        """One dict per mode: eigenvalue, labels and check, for tables."""
+        out = []
+        for i in range(len(self)):
+            w = self.eigenvalues[i]
+            out.append({"re": float(w.real), "im": float(w.imag), "family": str(self.family[i]),
+                        "beta": int(self.beta[i]) if self.beta[i] >= 0 else None,
+                        "beta_determined": bool(self.beta_determined[i]), "parity": str(self.parity[i]),
+                        "relative_difference": float(self.relative_difference[i]),
+                        "drift": float(self.drift[i])})
+        return out
+
     def to_dict(self) -> dict:
         return {
-            "method": self.method, "N": self.N, "N_check": self.N_check,
-            "eigenvalues": [{"re": float(w.real), "im": float(w.imag), "beta": int(b)}
-                            for w, b in zip(self.eigenvalues, self.beta)],
+            "method": self.method, "N": self.N, "N_check": self.N_check, "kx": float(self.kx),
+            "eigenvalues": self.rows(),
             "crosscheck": float(self.crosscheck), "crosscheck_ok": bool(self.crosscheck_ok),
-            "crosscheck_tol": float(self.crosscheck_tol), "rejected": int(self.rejected),
-            "missing": int(self.missing),
+            "crosscheck_tol": float(self.crosscheck_tol), "crosscheck_reference": self.crosscheck_reference,
+            "rejected": int(self.rejected), "missing": int(self.missing), "drift_tol": float(self.drift_tol),
+            "notes": list(self.notes),
         }

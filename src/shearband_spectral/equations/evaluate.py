@@ -1,0 +1,198 @@
+"""Numerical values of the generated linear pieces for one base state.
+
+``linear_terms(state)`` turns the symbolic pieces of ``equations.linearize``
+into the coefficients of the linear operator
+
+    ∂q'_E/∂t = Σ coefficient(y) · (i k_x)^kx_power · ∂^y_order q'_field / ∂y^y_order,
+
+each a number (uniform base state) or a ``Profile`` (a coefficient varying
+across the channel), with H^-2 and the division by the inertia ρ_E included.
+Pieces that differ only in their origin inside a term (e.g. the two flux
+components) are summed per (term, equation, field, kx_power, y_order).
+
+A base state is anything ``base_values`` understands: the USF (constant φ0,
+T0, u0 = y) or a ``physics.ChannelProfile`` (profiles on a Chebyshev grid).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import lru_cache
+
+import numpy as np
+import sympy as sp
+
+from ..discretization.chebyshev import chebyshev_nodes
+from ..discretization.profile import Profile
+from .linearize import BASE_SYMBOLS, F_SLOPE, F_VALUE, base_fluxes, inertia_factors, linear_pieces
+from .statement import EQUATIONS, FIELDS, H, active
+
+USF_GRID = 8      # the USF's only non-constant base quantity is u0 = y (degree 1)
+
+
+@dataclass(frozen=True)
+class LinearTerm:
+    """coefficient · (i k_x)^kx_power · ∂^y_order/∂y^y_order of ``field`` in the
+    balance law of ``equation``; ``coefficient`` is a float or a ``Profile``."""
+
+    name: str
+    equation: str
+    field: str
+    kx_power: int
+    y_order: int
+    coefficient: object
+    diffusive: bool
+
+    @property
+    def label(self) -> str:
+        return f"{self.name}[{self.field}]"
+
+    @property
+    def constant(self) -> bool:
+        return not isinstance(self.coefficient, Profile)
+
+
+@lru_cache(maxsize=None)
+def _compiled(expr: sp.Expr):
+    return sp.lambdify(BASE_SYMBOLS + (H,), expr, "numpy")
+
+
+def _call(expr, vals):
+    return _compiled(expr)(*vals)
+
+
+def usf_values(state, y=None) -> tuple:
+    """Base-symbol values of a USF in ``BASE_SYMBOLS`` order (u0 = y on the
+    grid ``y`` if given; arrays of the state's shape otherwise)."""
+    f = state.f
+    zero = np.zeros_like(state.phi)
+    one = np.ones_like(state.phi)
+    u0 = zero if y is None else y
+    vals = [state.phi, u0, zero, state.T0, zero, one, zero, zero]
+    vals += [getattr(f, n) for n in F_VALUE]
+    vals += [getattr(f, n + "_phi") for n in F_VALUE]
+    return tuple(vals) + (state.H,)
+
+
+def base_values(state, n: int | None = None):
+    """(grid y, base-symbol values) of a base state; scalars where uniform."""
+    if hasattr(state, "base_symbol_values"):
+        return state.base_symbol_values(n)
+    if not state.scalar:
+        raise ValueError(f"the linear operator needs a single state (scalar phi, e, H), got shape {state.shape}")
+    y = chebyshev_nodes(USF_GRID if n is None else n)
+    vals = tuple(float(v) if np.ndim(v) == 0 else v for v in usf_values(state, y))
+    return y, vals
+
+
+def _profile_derivative(c, n):
+    """dc/dy on the grid (0 for a constant)."""
+    if np.ndim(c) == 0:
+        return 0.0
+    return Profile.from_values(c).derivative().values(n)
+
+
+def _reference_values(state):
+    """Base-symbol values of the reference USF (for switched-off terms)."""
+    ref = state.reference_usf() if hasattr(state, "reference_usf") else state
+    return tuple(float(v) for v in usf_values(ref))
+
+
+def right_hand_side_at_base(state, y, vals) -> dict:
+    """S_E(y) of each balance law at the base state: active terms at the base,
+    switched-off terms at their reference-USF value (see ``statement``)."""
+    n = len(y) - 1
+    ref = None
+    S = {eq: 0.0 for eq in EQUATIONS}
+    for term, eq, pre, diffusive, direction, flux in base_fluxes():
+        if direction == "x":
+            continue
+        on = active(term, state.effects)
+        if not on:
+            if ref is None:
+                ref = _reference_values(state)
+            value = _call(flux, ref) if direction is None else 0.0
+        else:
+            value = _call(flux, vals)
+            if direction == "y":
+                value = _profile_derivative(value, n)
+        scale = float(pre) * (float(vals[-1]) ** -2 if diffusive else 1.0)
+        S[eq] = S[eq] + scale * value
+    return S
+
+
+def _as_coefficient(c):
+    if np.ndim(c) == 0:
+        return float(c) if np.isreal(c) else complex(c)
+    prof = Profile.from_values(np.asarray(c))
+    return float(prof.coefficients[0]) if prof.is_constant else prof
+
+
+def linear_terms(state, n: int | None = None) -> tuple[LinearTerm, ...]:
+    """The linear operator about ``state`` (eq. Loperator for the USF at
+    k_x = 0), piece by named piece; switched-off terms are absent."""
+    y, vals = base_values(state, n)
+    n = len(y) - 1
+    inv_H2 = float(vals[-1]) ** -2
+    rho = {eq: _call(r, vals) for eq, (r, _) in inertia_factors().items()}
+    acc: dict = {}
+    for piece in linear_pieces():
+        if not all(state.effects.enabled(e) for e in piece.effects):
+            continue
+        c = _call(piece.coefficient, vals)
+        if piece.differentiated:
+            c = _profile_derivative(c, n)
+            if np.ndim(c) == 0 and c == 0:
+                continue
+        if piece.term != "advection":
+            c = c / rho[piece.equation]
+        if piece.diffusive:
+            c = c * inv_H2
+        key = (piece.term, piece.equation, piece.field, piece.kx_power, piece.y_order, piece.diffusive)
+        acc[key] = acc.get(key, 0.0) + c
+    # A steady base state (the USF by construction, eq. baseState) has S_E = 0;
+    # its round-off residual (η0 − D0 ~ 1e-17) is no term of the operator.
+    steady = getattr(state, "steady", True)
+    S = right_hand_side_at_base(state, y, vals) if not steady else {}
+    for eq, (r, r_phi) in inertia_factors().items():
+        if eq == "phi" or steady:
+            continue
+        c = -_call(r_phi, vals) * S[eq] / rho[eq] ** 2
+        if np.ndim(c) == 0 and c == 0:
+            continue
+        key = ("inertia", eq, "phi", 0, 0, False)
+        acc[key] = acc.get(key, 0.0) + c
+    out = []
+    for (name, eq, f, b, m, diff), c in acc.items():
+        c = _as_coefficient(c)
+        if isinstance(c, Profile) or c != 0:       # an exact zero (e.g. v0_y of the USF) is no term
+            out.append(LinearTerm(name, eq, f, b, m, c, diff))
+    return tuple(out)
+
+
+def slot_coefficients(state) -> dict:
+    """{(equation, field, y_order, diffusive): coefficient without H^-2} of the
+    USF operator at k_x = 0 (uniform, so these are numbers; arrays broadcast
+    over a state of any shape).  This is what L1 (eq. Qmat) and the a_ij of
+    eq. ai are built from."""
+    vals = usf_values(state)
+    out: dict = {}
+    for piece in linear_pieces():
+        if piece.kx_power != 0 or piece.differentiated:
+            continue          # uniform base: profile derivatives vanish
+        if not all(state.effects.enabled(e) for e in piece.effects):
+            continue
+        c = _call(piece.coefficient, vals)
+        if piece.term != "advection":
+            c = c / _call(inertia_factors()[piece.equation][0], vals)
+        key = (piece.equation, piece.field, piece.y_order, piece.diffusive)
+        out[key] = out.get(key, 0.0) + c * np.ones(np.shape(state.phi))
+    return {k: v for k, v in out.items() if np.any(v != 0)}
+
+
+def terms_in_use(state) -> tuple[str, ...]:
+    """Names of the terms acting in the linear operator about ``state``."""
+    return tuple(dict.fromkeys(t.name for t in linear_terms(state)))
+
+
+__all__ = ["LinearTerm", "linear_terms", "slot_coefficients", "base_values", "usf_values",
+           "right_hand_side_at_base", "terms_in_use", "FIELDS"]
