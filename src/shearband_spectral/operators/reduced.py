@@ -13,7 +13,8 @@ from __future__ import annotations
 import numpy as np
 
 from .._validation import positive_int_array, real_array
-from .terms import INDEX, slot_coefficients
+from ..equations.evaluate import slot_coefficients
+from .terms import INDEX
 
 
 def _symbol(order: int, field: str, k):

@@ -1,0 +1,210 @@
+"""The generated linear operator is the Jacobian of the nonlinear equations.
+
+The right-hand side of the full nonlinear eq. dimlessBalEqs is evaluated on a
+2-D grid (Fourier in x over one wavelength, Chebyshev in y) by
+``equations.nonlinear``; its complex-step derivative at the USF in the
+direction Re[f(y) exp(i k_x x)] (exact: no cancellation) must equal the
+generated linear operator applied to f, term by term, for every k_x.  Then the
+assembled discretizations must apply that operator exactly to trial functions.
+"""
+import numpy as np
+import pytest
+import scipy.sparse as sp
+from numpy.polynomial import chebyshev as C
+
+import shearband_spectral as sb
+from shearband_spectral.discretization.chebyshev import chebyshev_nodes, differentiation_matrices
+from shearband_spectral.discretization import ultraspherical as us
+from shearband_spectral.equations.evaluate import linear_terms
+from shearband_spectral.equations.nonlinear import right_hand_side
+from shearband_spectral.equations.statement import FIELDS, TERM_NAMES
+from shearband_spectral.operators.collocation import collocation_family
+from shearband_spectral.operators.ultraspherical import LEVEL, ultraspherical_family
+
+NY, NX, DEG = 24, 8, 7
+H_STEP = 1e-30
+
+
+def _grid(kx):
+    y = chebyshev_nodes(NY)
+    Dy = differentiation_matrices(NY, order=1)[0]
+    if kx == 0:
+        x = np.zeros(1)
+        dx = lambda a: np.zeros_like(a)  # noqa: E731
+    else:
+        x = np.arange(NX) * (2 * np.pi / kx) / NX
+        k = np.fft.rfftfreq(NX, d=1.0 / NX) * kx
+        k[-1] = 0.0                    # the Nyquist cosine has no resolved derivative
+
+        def real_dx(a):
+            return np.fft.irfft(1j * k[None, :] * np.fft.rfft(a, axis=1), n=NX, axis=1)
+
+        # real-linear, as the complex step needs: real and imaginary parts apart
+        dx = lambda a: real_dx(np.real(a)) + 1j * real_dx(np.imag(a))  # noqa: E731
+    dy = lambda a: Dy @ a  # noqa: E731
+    return y, x, dx, dy
+
+
+def _random_f(rng):
+    """Smooth complex profiles: Chebyshev series of degree DEG (in x = 2y)."""
+    return {w: rng.standard_normal(DEG + 1) + 1j * rng.standard_normal(DEG + 1) for w in FIELDS}
+
+
+def _apply(terms, f, kx, y, names=None):
+    """Σ coefficient(y) (i k_x)^b ∂^n f_field / ∂y^n at the points y."""
+    out = {w: np.zeros(y.size, dtype=complex) for w in FIELDS}
+    for t in terms:
+        if names is not None and t.name not in names:
+            continue
+        c = f[t.field]
+        for _ in range(t.y_order):
+            c = 2.0 * C.chebder(c)
+        coef = t.coefficient if t.constant else t.coefficient(y)
+        out[t.equation] += coef * (1j * kx) ** t.kx_power * C.chebval(2 * y, c)
+    return out
+
+
+def _jacobian_action(state, f, kx, names=None, divide=True):
+    y, x, dx, dy = _grid(kx)
+    phase = np.exp(1j * kx * x)[None, :]
+    base = {"phi": float(state.phi) + 0 * y, "u": y, "v": 0 * y, "T": float(state.T0) + 0 * y}
+    fields = {}
+    for w in FIELDS:
+        dq = np.real(C.chebval(2 * y, f[w])[:, None] * phase)
+        fields[w] = base[w][:, None] + 1j * H_STEP * dq
+    rhs = right_hand_side(fields, dx, dy, state.model, float(state.e), float(state.H), state.effects, state,
+                          only=names, divide=divide)
+    return y, x, {w: np.imag(rhs[w]) / H_STEP for w in FIELDS}
+
+
+def _compare(state, kx, names=None):
+    """Worst difference relative to the largest entry of the whole operator's
+    action.  A single term is compared before the division by the inertia ρ_E
+    (its own Jacobian would also hold the −δρ S/ρ² part, which for the steady
+    USF cancels only in the sum over terms); the advection has no such factor."""
+    rng = np.random.default_rng(7)
+    f = _random_f(rng)
+    y, x, full = _jacobian_action(state, f, kx)
+    scale = max(np.max(np.abs(full[w])) for w in FIELDS)
+    divide = names is None or names == ("advection",)
+    _, _, jac = _jacobian_action(state, f, kx, names, divide=divide)
+    lin = _apply(linear_terms(state), f, kx, y, names)
+    if not divide:                       # ρ_E = φ0 for momentum and energy (d/2 = 1), 1 for mass
+        lin = {w: v * (1.0 if w == "phi" else float(state.phi)) for w, v in lin.items()}
+    worst = 0.0
+    for w in FIELDS:
+        want = np.real(lin[w][:, None] * np.exp(1j * kx * x)[None, :])
+        worst = max(worst, np.max(np.abs(jac[w] - want)) / scale)
+    return worst, scale
+
+
+STATES = [("full", 0.5, 0.6, 20.0), ("kinetic", 0.2, 0.7, 15.0), ("full", 0.02, 0.9, 100.0)]
+
+
+@pytest.mark.parametrize("variant, phi, e, H", STATES)
+@pytest.mark.parametrize("kx", [0.0, 0.3, 1.0, 3.0])
+def test_linear_operator_is_the_jacobian(variant, phi, e, H, kx):
+    s = sb.USF(phi, e, H, sb.GDL(variant))
+    worst, scale = _compare(s, kx)
+    assert scale > 0 and worst < 1e-10
+
+
+@pytest.mark.parametrize("kx", [0.0, 1.0])
+@pytest.mark.parametrize("name", TERM_NAMES + ("advection",))
+def test_every_term_is_its_own_jacobian(name, kx):
+    s = sb.USF(0.5, 0.6, 20.0)
+    worst, scale = _compare(s, kx, names=(name,))
+    assert scale > 0 and worst < 1e-10
+
+
+@pytest.mark.parametrize("effect", sb.EFFECT_NAMES)
+def test_switched_off_effect_leaves_no_linear_trace(effect):
+    s = sb.USF(0.4, 0.5, 30.0, effects={effect: False})
+    worst, _ = _compare(s, 1.0)
+    assert worst < 1e-10
+
+
+# ---- the discretizations apply that operator exactly -----------------------------------
+
+def _l1_action_coefficients(terms, fcoef, kx, eq, M):
+    """T-coefficients (length M + 2) of (L f)_eq for polynomial f, exactly."""
+    out = np.zeros(M + 4, dtype=complex)
+    for t in terms:
+        if t.equation != eq:
+            continue
+        c = fcoef[t.field]
+        for _ in range(t.y_order):
+            c = 2.0 * C.chebder(c)
+        c = C.chebmul(c, t.coefficient.coefficients) if not t.constant else t.coefficient * c
+        out[: c.size] += (1j * kx) ** t.kx_power * c
+    return out
+
+
+@pytest.mark.parametrize("kx", [0.0, 0.7])
+def test_ultraspherical_rows_are_the_operator_in_C_K(kx):
+    """A z equals the C^(K) coefficients of (L f) in every kept row."""
+    s = sb.USF(0.5, 0.6, 20.0)
+    N = 20
+    fam = ultraspherical_family(s, N, streamwise=kx != 0)
+    P = fam.pencil(kx)
+    z = np.random.default_rng(3).standard_normal(P.size)
+    Az = P.A @ z
+    fco = {w: c[:, 0] for w, c in P.coefficients(z).items()}
+    terms = linear_terms(s)
+    M = N + 1
+    start = 0
+    for eq in FIELDS:
+        n = P.sizes[eq]
+        Lf = _l1_action_coefficients(terms, fco, kx, eq, M)          # degree ≤ M + 1: keep it all
+        ck = (us.convert(Lf.size, 0, LEVEL[eq]) @ Lf)[:M]
+        rows = slice(0 if (eq != "phi" or kx != 0) else 1, M - 2)
+        np.testing.assert_allclose(Az[start:start + n], ck[rows], rtol=0, atol=1e-12 * np.max(np.abs(ck)))
+        start += n
+
+
+@pytest.mark.parametrize("kx", [0.0, 0.7])
+def test_collocation_rows_are_the_operator_at_the_nodes(kx):
+    s = sb.USF(0.5, 0.6, 20.0)
+    N = 20
+    P = collocation_family(s, N, streamwise=kx != 0).pencil(kx)
+    z = np.random.default_rng(4).standard_normal(P.size)
+    Az, Bz = P.A @ z, P.B @ z
+    fco = {w: c[:, 0] for w, c in P.coefficients(z).items()}
+    yi = chebyshev_nodes(N)[1:N]
+    Lf = _apply(linear_terms(s), fco, kx, yi)
+    f_nodes = {w: C.chebval(2 * yi, fco[w]) for w in FIELDS}
+    start = 0
+    for eq in FIELDS:
+        n = P.sizes[eq]
+        if eq == "phi" and kx == 0:      # projected rows: compare the projections of Lf and of f
+            Q = _left_projection(P, N)
+            want, have_B = Q @ Lf[eq], Q @ f_nodes[eq]
+        else:
+            want, have_B = Lf[eq], f_nodes[eq]
+        np.testing.assert_allclose(Az[start:start + n], want, rtol=0, atol=1e-11 * np.max(np.abs(want)))
+        np.testing.assert_allclose(Bz[start:start + n], have_B, rtol=0, atol=1e-12 * np.max(np.abs(have_B)))
+        start += n
+
+
+def _left_projection(P, N):
+    from shearband_spectral.discretization.chebyshev import (barycentric_matrix, clenshaw_curtis_weights,
+                                                             interior_barycentric_weights)
+    import scipy.linalg as sl
+    y = chebyshev_nodes(N)
+    w_mean = clenshaw_curtis_weights(N) @ barycentric_matrix(y[1:N], interior_barycentric_weights(N), y)
+    return sl.null_space(w_mean[None, :]).T
+
+
+def test_k_x_zero_operator_is_the_printed_loperator():
+    """At k_x = 0 the generated operator is eq. Loperator as printed
+    (transcribed entry by entry in ``printed_loperator``)."""
+    from printed_loperator import printed_entries
+    for variant in ("full", "kinetic", "collisional"):
+        for off in (None,) + sb.EFFECT_NAMES:
+            s = sb.USF(np.array([0.05, 0.4, 0.75]), 0.6, 20.0, sb.GDL(variant),
+                       effects=None if off is None else {off: False})
+            from shearband_spectral.equations.evaluate import slot_coefficients
+            got, want = slot_coefficients(s), printed_entries(s)
+            assert set(got) == set(want)
+            for key in want:
+                np.testing.assert_allclose(got[key], want[key], rtol=1e-13, atol=0)
