@@ -90,8 +90,10 @@ class Pencil:
 class PencilFamily:
     """A(k_x) = Σ_b (i k_x)^b parts[b] and B for one base state and N.
 
-    ``streamwise`` families (φ' unconstrained) serve every k_x ≠ 0; the k_x = 0
-    family has the zero-mean density and only the b = 0 part."""
+    ``streamwise`` families (φ' unconstrained) serve every k_x, k_x = 0
+    included (then with the neutral mean-density mode, which the k_x → 0 limit
+    continues to); the k_x = 0 family has the zero-mean density and only the
+    b = 0 part."""
 
     method: str
     N: int
@@ -105,8 +107,8 @@ class PencilFamily:
 
     def operator(self, kx: float):
         kx = check_kx(kx)
-        if (kx != 0) != self.streamwise:
-            raise ValueError(f"this {'streamwise' if self.streamwise else 'k_x = 0'} family cannot give kx={kx!r}")
+        if kx != 0 and not self.streamwise:
+            raise ValueError(f"this k_x = 0 family (zero-mean density) cannot give kx={kx!r}")
         A = None
         for b, Ab in self.parts.items():
             term = Ab if b == 0 else (1j * kx) ** b * Ab

@@ -89,5 +89,42 @@ def sparse_eigs(pencil, k: int, sigma: complex = 0.0, *, tol: float = 0.0, maxit
     W = spla.LinearOperator((n, n), matvec=lambda x: solve(Bd @ x), dtype=dtype)
     # a deterministic start vector makes repeated solves reproducible
     v0 = np.cos(np.arange(n) + 1.0).astype(dtype)
-    nu, Z = spla.eigs(W, k=k, which="LM", v0=v0, tol=tol, maxiter=maxiter)
+    try:
+        nu, Z = spla.eigs(W, k=k, which="LM", v0=v0, tol=tol, maxiter=maxiter)
+    except spla.ArpackNoConvergence:
+        # a cluster of nearly equal |ν| (e.g. the shift between two close
+        # eigenvalues): a larger Krylov space separates them
+        nu, Z = spla.eigs(W, k=k, which="LM", v0=v0, tol=tol, ncv=min(n - 1, max(4 * k + 1, 60)),
+                          maxiter=max(maxiter or 0, 50 * n))
     return sigma + 1.0 / nu, c[:, None] * Z
+
+
+def nearest_eig(pencil, sigma: complex, x0=None, *, tol: float = 1e-13, maxiter: int = 12):
+    """The eigenpair nearest σ by inverse iteration on the equilibrated pencil,
+    started from ``x0`` (e.g. the eigenvector at the previous point of a
+    continuation, in the unscaled unknowns), with one Rayleigh-quotient
+    re-shift after the first iterations (one more LU, then convergence is
+    cubic).
+
+    Returns (ω, z); raises ``ArithmeticError`` if it does not converge (two
+    eigenvalues equally near σ)."""
+    A, B, c = _equilibrated(pencil)
+    A, B = A.astype(complex), B.astype(complex)
+    n = pencil.size
+    x = np.cos(np.arange(n) + 1.0).astype(complex) if x0 is None else np.asarray(x0, complex) / c
+    x /= np.linalg.norm(x)
+    omega = None
+    for restart in range(2):
+        solve = _factor(pencil, A, B, sigma)
+        for it in range(maxiter):
+            y = solve(B @ x)
+            new = sigma + 1.0 / np.vdot(x, y)           # Rayleigh quotient of W = (A − σB)^{-1} B
+            x = y / np.linalg.norm(y)
+            if omega is not None and abs(new - omega) <= tol * max(abs(new), 1e-300):
+                return new, c * x
+            omega = new
+            if restart == 0 and it == 2:
+                break
+        # re-shift next to the current estimate, never exactly on it
+        sigma = omega + 1e-9 * max(abs(omega), 1e-300)
+    raise ArithmeticError(f"inverse iteration at sigma={sigma!r} did not converge")

@@ -20,6 +20,7 @@ A check that still fails is marked (``crosscheck_ok``) and warned about.
 from __future__ import annotations
 
 import warnings
+from collections import OrderedDict
 
 import numpy as np
 
@@ -65,6 +66,17 @@ def minimum_N(beta: int) -> int:
     return int(np.ceil(24 + 2.5 * beta))
 
 
+def critical_layer_N(state, kx: float) -> int:
+    """The least Chebyshev degree that puts two points across the viscous
+    critical layer δ = (ν/k_x)^{1/3} of a k_x ≠ 0 mode, ν = η/(φ0 H²) (the
+    interior spacing is about π/(2N)): below it no such mode is resolved."""
+    if kx == 0:
+        return 8
+    nu = float(state.eta / state.phi) / float(state.H) ** 2
+    delta = (nu / abs(kx)) ** (1.0 / 3.0)
+    return int(np.ceil(max(24.0, np.pi / delta)))
+
+
 def _check_state(state):
     from ..physics.base_state import USF
     if not isinstance(state, USF):
@@ -81,9 +93,27 @@ def _eigs(method, state, N, k, sigma, kx):
                                      sparse=(method == "dedalus-sparse" or k is not None))
         modes.field_scale = {"phi": float(state.phi), "u": 1.0, "v": 1.0, "T": float(state.T0)}
         return modes, lam, Z
-    pencil = FAMILIES[method](state, N, streamwise=(kx != 0)).pencil(kx)
+    pencil = family(method, state, N, streamwise=(kx != 0)).pencil(kx)
     lam, Z = dense_eigs(pencil, sigma) if k is None else sparse_eigs(pencil, k, sigma)
     return pencil, lam, Z
+
+
+_FAMILY_CACHE: "OrderedDict[tuple, object]" = OrderedDict()
+
+
+def family(method: str, state, N: int, streamwise: bool):
+    """The assembled k_x-polynomial parts for (method, state, N), cached: the
+    resolution check, recoveries and k_x sweeps reuse one assembly."""
+    key = (method, N, bool(streamwise), float(state.phi), float(state.e), float(state.H), state.model,
+           state.effects)
+    fam = _FAMILY_CACHE.get(key)
+    if fam is None:
+        fam = _FAMILY_CACHE[key] = FAMILIES[method](state, N, streamwise=streamwise)
+        while len(_FAMILY_CACHE) > 16:
+            _FAMILY_CACHE.popitem(last=False)
+    else:
+        _FAMILY_CACHE.move_to_end(key)
+    return fam
 
 
 def _sorted(lam, Z=None):
@@ -163,6 +193,9 @@ def solve(state, N: int = 64, method: str = "ultraspherical", k: int | None = No
     if k is not None:
         k = positive_int("k", k, minimum=1)
     n_check = positive_int("n_check", n_check, minimum=1)
+    if kx != 0 and N < critical_layer_N(state, kx):
+        raise ValueError(f"N={N} is too small for kx={kx:g} at H={float(state.H):g}: the critical layer "
+                         f"(ν/k_x)^(1/3) needs N >= {critical_layer_N(state, kx)}")
     scale = rate_scale(state)
     floor = 1e-6 * scale          # |ω| below this is judged absolutely in the cross-check
     drift_floor = 1e-3 * scale    # ... and below this in the resolution check
@@ -191,19 +224,18 @@ def solve(state, N: int = 64, method: str = "ultraspherical", k: int | None = No
     if k is not None:
         miss = _inside_window(miss, lam, sigma)
     if miss and recover:
+        need = max((minimum_N(b) for _, b in miss if b is not None and b > resolvable_beta(N)), default=0)
+        if kx == 0 and not at_acc and N < need <= MAX_REFINE:
+            # a missing mode's β needs a finer grid: solve there (no shift at N can resolve it)
+            spec = solve(state, need, method, k, target, kx=kx, resolution_tol=resolution_tol,
+                         crosscheck_tol=crosscheck_tol, n_check=n_check, recover=True, crosscheck=crosscheck)
+            top = max(b for _, b in miss if b is not None)
+            spec.notes = [f"refined from N={N} to N={need}: mode beta={top} needs it"] + spec.notes
+            spec.N_requested = N
+            return spec
         lam, Z, near, labels, miss, got = _recover(ctx, modes, lam, Z, near, labels, miss)
         if got:
             notes.append(f"recovered {got} missing mode(s) by shift-invert at N={N}")
-        if kx == 0 and miss and not at_acc:
-            need = max((minimum_N(b) for _, b in miss if b is not None), default=0)
-            if N < need <= MAX_REFINE:
-                notes.append(f"refined from N={N} to N={need}: mode beta={max(b for _, b in miss if b is not None)} "
-                             f"needs it")
-                spec = solve(state, need, method, k, target, kx=kx, resolution_tol=resolution_tol,
-                             crosscheck_tol=crosscheck_tol, n_check=n_check, recover=True, crosscheck=crosscheck)
-                spec.notes = notes + spec.notes
-                spec.N_requested = N
-                return spec
         if miss or at_acc:
             raise UnresolvedModesError(_refusal(state, method, N, kx, miss, at_acc))
     rel = labels["relative_difference"]
@@ -293,7 +325,9 @@ def _recover(ctx, modes, lam, Z, near, labels, miss):
     """Shift-invert at every missing reference eigenvalue (same N, so the
     eigenvectors belong to the same discretization)."""
     got = 0
-    for w, _ in miss[:8]:
+    # a mode whose β this grid cannot resolve needs a finer grid, not a shift
+    targets = [w for w, b in miss if b is None or b <= resolvable_beta(ctx["N"])]
+    for w in targets[:8]:
         m2, l2, Z2, n2, _ = _resolved(ctx["method"], ctx["state"], ctx["N"], ctx["N2"], 4,
                                       _shift(w, ctx["floor"] * 1e6), ctx["kx"], ctx["drift_tol"], ctx["drift_floor"])
         if not l2.size:

@@ -1,0 +1,235 @@
+"""Which perturbation grows first: the banding mode (k_x = 0) or a streamwise-
+varying one (k_x ≠ 0)?
+
+``streamwise_dominant`` finds sup over k_x ∈ [0, k_x,max] of the leading growth
+rate.  k_x = 0 is the paper's problem, solved exactly over β (L1,
+``analysis.dominant``).  For k_x > 0 the base flow u0 = y advects the
+perturbation and only the wall-bounded operator answers: the leading mode is
+followed along a grid of k_x by continuation (each solve is a sparse
+shift-invert about the previous leading eigenvalue, with a dense solve every
+``dense_every`` points so that no other branch overtakes unseen), the maximum
+is polished by Brent's method, and the winner is solved once more with every
+check (resolution, second discretization).
+
+Two parts of the k_x ≠ 0 spectrum are not isolated modes, and the result says
+when one of them is the supremum:
+
+* the long-wave density mode: at k_x = 0 the walls conserve the mean of φ'
+  (ω = 0, excluded); for k_x → 0⁺ that mode continues as ω ≈ −D k_x² + …,
+  so every stable state has sup_{k_x > 0} Re ω = 0⁻, approached but never
+  attained (``long_wave_limit``);
+* the continuous spectrum of the undiffused density equation: the segment
+  Re ω = ω_∞ (the accumulation point of L1, −φ0(p_φκ − p_Tμ)/(κ(λ + 2η))),
+  Im ω ∈ [−k_x/2, k_x/2] (``essential_spectrum``).
+"""
+from __future__ import annotations
+
+import warnings
+from dataclasses import dataclass, field
+
+import numpy as np
+from scipy.optimize import minimize_scalar
+
+from .._validation import positive_int, real_array
+from ..operators.supremum import accumulation_point
+from ..physics.base_state import USF
+from ..solvers.eig import dense_eigs, nearest_eig, sparse_eigs
+from ..solvers.solve import CrossCheckWarning, critical_layer_N, family, minimum_N, rate_scale, solve
+from .dominant import dominant
+
+KINDS = ("banding", "stationary", "travelling", "stable")
+
+
+def default_N(state, kx_max: float, beta: int | None) -> int:
+    """Resolution for a k_x sweep up to kx_max: the banding mode's β and the
+    critical layer at kx_max, with margin; even."""
+    n = max(minimum_N(beta or 1), 2 * critical_layer_N(state, kx_max), 48)
+    return int(n + n % 2)
+
+
+def essential_spectrum(state, kx: float):
+    """(Re ω, Im range) of the continuous spectrum at k_x: the undiffused
+    density equation (∂/∂t + i k_x y) φ' = −φ0 ∇·u' + … has singular
+    solutions φ' = δ(y − y0); the pressure they exert compresses the flow at
+    the rate that makes Re ω = ω_∞, the accumulation point of L1."""
+    return accumulation_point(state), (-abs(kx) / 2.0, abs(kx) / 2.0)
+
+
+@dataclass
+class StreamwiseDominant:
+    """The least stable perturbation over k_x ∈ [0, kx_max].
+
+    omega, kx : the supremum of the growth rate and where it is attained.
+    phase_speed : −Im ω / k_x (NaN at k_x = 0).
+    stationary : Im ω = 0 (within tolerance).
+    kind : "banding" (k_x = 0 wins, ω_r > 0), "stationary" or "travelling"
+        (a k_x > 0 mode wins, ω_r > 0), or "stable" (ω_r ≤ 0 everywhere).
+    spectrum : the checked ``Spectrum`` at the maximizer.
+    banding : the k_x = 0 result (``dominant``).
+    kx_grid, omega_grid : the leading eigenvalue along the continuation.
+    long_wave_limit : True when the supremum over k_x > 0 is the neutral
+        long-wave density mode (Re ω → 0⁻ as k_x → 0⁺, not attained).
+    """
+
+    omega: complex
+    kx: float
+    phase_speed: float
+    stationary: bool
+    kind: str
+    spectrum: object
+    banding: object
+    kx_grid: np.ndarray
+    omega_grid: np.ndarray
+    N: int
+    method: str
+    long_wave_limit: bool = False
+    essential: float = np.nan
+    notes: list = field(default_factory=list)
+
+    def summary(self) -> dict:
+        return {"omega": {"re": float(self.omega.real), "im": float(self.omega.imag)}, "kx": float(self.kx),
+                "phase_speed": None if np.isnan(self.phase_speed) else float(self.phase_speed),
+                "stationary": bool(self.stationary), "kind": self.kind, "N": int(self.N), "method": self.method,
+                "long_wave_limit": bool(self.long_wave_limit), "essential_spectrum_re": float(self.essential),
+                "crosscheck_ok": None if self.spectrum is None else bool(self.spectrum.crosscheck_ok),
+                "notes": list(self.notes)}
+
+
+def _leading(fam, kx, sigma, k=6):
+    """Least stable eigenvalue at k_x among all (dense) — unchecked."""
+    lam, Z = dense_eigs(fam.pencil(kx), sigma)
+    i = int(np.argmax(lam.real))
+    return lam[i], Z[:, i]
+
+
+def _follow(fam, kx, prev, x0, scale):
+    """The mode continuing ``prev`` to k_x: inverse iteration from the previous
+    eigenvector, shifted a little off it (never on an eigenvalue)."""
+    sigma = prev + 1e-7 * max(abs(prev), scale)
+    try:
+        return nearest_eig(fam.pencil(kx), sigma, x0)
+    except ArithmeticError:
+        lam, Z = sparse_eigs(fam.pencil(kx), 4, sigma, tol=1e-12)
+        i = int(np.argmax(lam.real))
+        return lam[i], Z[:, i]
+
+
+def track(state, kx_values, N: int, method: str = "ultraspherical", dense_every: int = 32):
+    """Leading eigenvalue along increasing k_x > 0 by continuation (unchecked
+    numbers: ``streamwise_dominant`` checks the one it reports).  A dense solve
+    every ``dense_every`` points (and at the first) catches another branch
+    overtaking the one followed."""
+    fam = family(method, state, N, streamwise=True)
+    kx_values = np.asarray(kx_values, dtype=float)
+    out = np.empty(kx_values.size, dtype=complex)
+    scale = rate_scale(state)
+    prev, x = None, None
+    for i, kx in enumerate(kx_values):
+        if prev is None or i % dense_every == 0:
+            prev, x = _leading(fam, kx, 1e-3 * scale if prev is None else prev)
+        else:
+            # secant predictor in k_x for the shift
+            guess = prev if i < 2 else prev + (prev - out[i - 2]) * (kx - kx_values[i - 1]) / (
+                kx_values[i - 1] - kx_values[i - 2])
+            prev, x = _follow(fam, kx, guess, x, scale)
+        out[i] = prev
+    return out
+
+
+def _check_kx_max(kx_max):
+    v = float(real_array("kx_max", kx_max))
+    if not v > 0:
+        raise ValueError(f"kx_max must be > 0 (k_x = 0 is always included), got {kx_max!r}")
+    return v
+
+
+def streamwise_dominant(state, kx_max=None, N: int | None = None, method: str = "ultraspherical", *,
+                        n_kx: int = 64, kx_min: float | None = None, dense_every: int = 32,
+                        check: bool = True) -> StreamwiseDominant:
+    """sup over k_x ∈ [0, kx_max] of the leading growth rate of a USF.
+
+    Parameters
+    ----------
+    state : USF
+    kx_max : float, optional
+        Largest streamwise wavenumber (in units of 1/h, the channel width).
+        Default: H/2, a wavelength of 4π particle diameters (the continuum
+        description is not meant to go further).
+    N : int, optional
+        Chebyshev degree (default ``default_N``); a value below what the
+        critical layer at kx_max needs is an error naming the minimum.
+    method : wall-bounded discretization for k_x > 0.
+    n_kx : number of k_x grid points on (0, kx_max] (log-spaced from kx_min,
+        default kx_max·1e-4).
+    check : solve the maximizer once more with the full checks (resolution,
+        second discretization); the result's ``spectrum``.
+    """
+    if not isinstance(state, USF) or not state.scalar:
+        raise ValueError(f"state must be a single USF, got {state!r}")
+    H = float(state.H)
+    kx_max = _check_kx_max(H / 2 if kx_max is None else kx_max)
+    n_kx = positive_int("n_kx", n_kx, minimum=4)
+    kx_min = kx_max * 1e-4 if kx_min is None else float(real_array("kx_min", kx_min))
+    if not 0 < kx_min < kx_max:
+        raise ValueError(f"kx_min must lie in (0, kx_max={kx_max:g}), got {kx_min!r}")
+    band = dominant(state)
+    need = critical_layer_N(state, kx_max)
+    if N is None:
+        N = default_N(state, kx_max, band.beta)
+    elif N < need:
+        raise ValueError(f"N={N} is too small for kx_max={kx_max:g} at H={H:g}: the critical layer "
+                         f"(ν/k_x)^(1/3) needs N >= {need}")
+    grid = np.geomspace(kx_min, kx_max, n_kx)
+    omega_grid = track(state, grid, N, method, dense_every)
+    i = int(np.argmax(omega_grid.real))
+    notes = []
+    kx_star, w_star = float(grid[i]), complex(omega_grid[i])
+    if 0 < i < n_kx - 1:           # Brent on the bracketing grid interval
+        fam = family(method, state, N, streamwise=True)
+        scale = rate_scale(state)
+        x_star = _leading(fam, kx_star, w_star)[1]
+        res = minimize_scalar(lambda k: -_follow(fam, k, w_star, x_star, scale)[0].real,
+                              bracket=(grid[i - 1], grid[i], grid[i + 1]), tol=1e-10)
+        if -res.fun >= w_star.real:
+            kx_star = float(res.x)
+            w_star = _follow(fam, kx_star, w_star, x_star, scale)[0]
+    # the long-wave density mode: sup approached as k_x → 0⁺
+    long_wave = i == 0 and abs(omega_grid[0]) < 1e-2 * rate_scale(state) and omega_grid[0].real < 0
+    essential = accumulation_point(state)
+    banding_wins = band.omega.real >= w_star.real
+    spec = None
+    if banding_wins:
+        kx_star, w_star, kind = 0.0, complex(band.omega), "banding"
+        if check and band.beta is not None:
+            spec = _checked(state, 0.0, max(N, minimum_N(band.beta)), method)
+    else:
+        if check:
+            spec = _checked(state, kx_star, N, method, target=w_star)
+            j = int(np.argmin(np.abs(spec.eigenvalues - w_star))) if len(spec) else None
+            if j is None or abs(spec.eigenvalues[j] - w_star) > 1e-6 * max(abs(w_star), rate_scale(state)):
+                notes.append("the continuation's leading mode did not pass the checked solve; increase N")
+            else:
+                w_star = complex(spec.eigenvalues[j])
+        kind = "stationary" if abs(w_star.imag) <= 1e-9 * max(abs(w_star), 1e-12) else "travelling"
+    if max(w_star.real, essential) <= 0:
+        kind = "stable"
+    if essential > w_star.real:
+        notes.append(f"the continuous spectrum at Re ω = ω_∞ = {essential:.6g} lies above every mode")
+    if long_wave and not banding_wins:
+        notes.append("the supremum over k_x > 0 is the neutral long-wave density mode (Re ω → 0⁻ as k_x → 0⁺)")
+    phase = np.nan if kx_star == 0 else -w_star.imag / kx_star
+    stationary = kx_star == 0 or abs(w_star.imag) <= 1e-9 * max(abs(w_star), 1e-12)
+    return StreamwiseDominant(w_star, kx_star, phase, stationary, kind, spec, band, grid, omega_grid, N, method,
+                              long_wave_limit=bool(long_wave and not banding_wins), essential=essential, notes=notes)
+
+
+def _checked(state, kx, N, method, target=None):
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", CrossCheckWarning)
+        return solve(state, N, method, k=8 if target is not None else None, target=target, kx=kx)
+
+
+def classify(state, **kw) -> str:
+    """Which instability comes first at a state: "banding", "stationary",
+    "travelling" or "stable" (see ``streamwise_dominant``)."""
+    return streamwise_dominant(state, **kw).kind

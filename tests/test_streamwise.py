@@ -1,0 +1,165 @@
+"""Streamwise-varying perturbations (k_x ≠ 0): the three discretizations agree,
+the symmetries hold, small-k_x perturbation theory matches, and the analysis
+refuses bad input."""
+import warnings
+
+import numpy as np
+import pytest
+import scipy.linalg as sla
+
+import shearband_spectral as sb
+from shearband_spectral.analysis.streamwise import essential_spectrum, streamwise_dominant
+from shearband_spectral.solvers.solve import critical_layer_N
+from shearband_spectral.operators.ultraspherical import ultraspherical_family
+from shearband_spectral.solvers.eig import dense_eigs
+from shearband_spectral.solvers.solve import rate_scale
+
+# (phi, e, H, kx, N): easy, stable, dilute, wide channel, dense
+STATES = [(0.5, 0.6, 20.0, 1e-3, 64), (0.3, 0.6, 20.0, 0.3, 64), (0.04, 0.6, 20.0, 1.0, 64),
+          (0.6, 0.9, 100.0, 3.0, 96), (0.75, 0.5, 10.0, 0.1, 64)]
+
+
+def _leading6(spec):
+    return spec.eigenvalues[:6]
+
+
+def _worst(a, b, scale):
+    return max(np.min(np.abs(b - w)) / max(abs(w), scale) for w in a)
+
+
+@pytest.mark.parametrize("phi, e, H, kx, N", STATES)
+def test_three_discretizations_agree_at_kx(phi, e, H, kx, N):
+    s = sb.USF(phi, e, H)
+    scale = 1e-3 * rate_scale(s)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", sb.CrossCheckWarning)
+        us = sb.solve(s, N, "ultraspherical", kx=kx)
+        co = sb.solve(s, N, "collocation", kx=kx, crosscheck=False)
+    assert us.crosscheck_ok and us.crosscheck < 1e-9
+    assert len(us) >= 6 and np.all(us.family == "streamwise")
+    assert _worst(_leading6(us), co.eigenvalues, scale) < 1e-9
+    assert _worst(_leading6(co), us.eigenvalues, scale) < 1e-9
+
+
+@pytest.mark.dedalus
+@pytest.mark.parametrize("phi, e, H, kx, N", [STATES[0], STATES[2], STATES[3]])
+def test_dedalus_agrees_at_kx(phi, e, H, kx, N):
+    s = sb.USF(phi, e, H)
+    scale = 1e-3 * rate_scale(s)
+    us = sb.solve(s, N, "ultraspherical", kx=kx, crosscheck=False)
+    de = sb.solve(s, N, "dedalus", kx=kx, crosscheck=False)
+    assert _worst(_leading6(us), de.eigenvalues, scale) < 1e-9
+    assert _worst(_leading6(de), us.eigenvalues, scale) < 1e-9
+
+
+@pytest.mark.parametrize("kx", [1e-3, 0.3, 2.0])
+def test_spectrum_closed_under_conjugation_and_reflected_in_kx(kx):
+    """Centro-symmetry (x, y) → (−x, −y): the spectrum at k_x is closed under
+    conjugation, and the spectrum at −k_x is its conjugate."""
+    s = sb.USF(0.5, 0.6, 20.0)
+    fam = ultraspherical_family(s, 48, streamwise=True)
+    lam, _ = dense_eigs(fam.pencil(kx), 0.0)
+    neg, _ = dense_eigs(fam.pencil(-kx), 0.0)
+    big = np.max(np.abs(lam))
+    d_conj = np.max(np.min(np.abs(lam[:, None] - np.conj(lam)[None, :]), axis=1))
+    d_refl = np.max(np.min(np.abs(neg[:, None] - np.conj(lam)[None, :]), axis=1))
+    assert d_conj < 1e-12 * big and d_refl < 1e-12 * big
+    spec = sb.solve(s, 48, kx=kx, crosscheck=False)
+    real = spec.parity == "stationary"
+    assert np.all(np.abs(spec.eigenvalues[real].imag) <= 1e-8 * np.maximum(np.abs(spec.eigenvalues[real]), 1e-6))
+
+
+def _perturbation_second_derivative(s, N):
+    """d²ω/dk_x² at 0 of the leading mode from the k_x = 0 left and right
+    eigenvectors (first- and second-order perturbation theory of
+    A(κ) = A0 + κ A1 + κ² A2, κ = i k_x, on the unconstrained density space)."""
+    fam = ultraspherical_family(s, N, streamwise=True)
+    A0 = fam.parts[0].toarray()
+    A1 = fam.parts.get(1).toarray()
+    A2 = fam.parts.get(2).toarray()
+    B = fam.B.toarray()
+    w, VL, VR = sla.eig(A0, B, left=True, right=True)
+    target = sb.dominant(s).omega
+    i = int(np.argmin(np.abs(w - target)))
+    w0, x, y = w[i], VR[:, i], VL[:, i]
+    yBx = np.conj(y) @ B @ x
+    wa = (np.conj(y) @ A1 @ x) / yBx
+    rhs = -(A1 - wa * B) @ x
+    M = A0 - w0 * B
+    x1 = np.linalg.lstsq(M, rhs, rcond=None)[0]
+    x1 = x1 - (np.conj(y) @ B @ x1) / yBx * x     # the component along x is free
+    wb = (np.conj(y) @ A2 @ x + np.conj(y) @ A1 @ x1) / yBx
+    return w0, wa, -2.0 * wb                        # ω(k_x) = ω0 + i k_x ωa − k_x² ωb
+
+
+@pytest.mark.parametrize("state", [(0.3, 0.6, 20.0), (0.5, 0.6, 20.0)])
+def test_small_kx_matches_perturbation_theory(state):
+    s = sb.USF(*state)
+    N = 48
+    w0, wa, d2 = _perturbation_second_derivative(s, N)
+    assert abs(wa) < 1e-12 * max(abs(w0), 1e-3)        # parity: no first-order shift of a stationary mode
+    fam = ultraspherical_family(s, N, streamwise=True)
+    h = 1e-5 if abs(w0) > 1e-2 else 2e-6
+
+    def lead(kx):
+        lam, _ = dense_eigs(fam.pencil(kx), w0 + 1e-6 * abs(w0))
+        return lam[np.argmin(np.abs(lam - w0))]
+
+    fd = (lead(h) + lead(-h) - 2 * lead(0.0)) / h**2
+    assert abs(fd - d2) <= 1e-5 * abs(d2)
+
+
+def test_essential_spectrum_is_a_segment_at_the_accumulation_point():
+    """The undiffused density equation: eigenvalues crowd on Re ω = ω_∞,
+    Im ω ∈ [−k_x/2, k_x/2], more of them at every finer grid, none resolved."""
+    s = sb.USF(0.5, 0.6, 20.0)
+    kx = 3.0
+    re, (lo, hi) = essential_spectrum(s, kx)
+    counts = []
+    for N in (48, 96):
+        lam, _ = dense_eigs(ultraspherical_family(s, N, streamwise=True).pencil(kx), 0.0)
+        near = lam[np.abs(lam.real - re) < 0.1]
+        counts.append(near.size)
+        assert np.all((near.imag >= lo - 1e-6) & (near.imag <= hi + 1e-6))
+    assert counts[1] > counts[0] > 4
+    spec = sb.solve(s, 64, kx=kx, crosscheck=False)
+    assert not np.any(np.abs(spec.eigenvalues.real - re) < 0.02)       # the resolution check rejects them
+
+
+def test_streamwise_dominant_banding_state():
+    s = sb.USF(0.5, 0.6, 20.0)
+    r = streamwise_dominant(s, kx_max=2.0, n_kx=24)
+    assert r.kind == "banding" and r.kx == 0 and r.omega == pytest.approx(sb.dominant(s).omega, rel=1e-12)
+    assert np.all(r.omega_grid.real < r.omega.real)
+    assert r.spectrum.crosscheck_ok
+
+
+def test_streamwise_dominant_stable_state_has_long_wave_limit():
+    s = sb.USF(0.3, 0.6, 20.0)
+    r = streamwise_dominant(s, kx_max=2.0, n_kx=24)
+    assert r.kind == "stable" and r.long_wave_limit
+    assert r.omega.real < 0 and np.all(r.omega_grid.real < 0)
+
+
+@pytest.mark.parametrize("bad, match", [({"kx": np.nan}, "kx"), ({"kx": np.inf}, "kx"), ({"kx": "1"}, "kx")])
+def test_solve_refuses_bad_kx(bad, match):
+    with pytest.raises(ValueError, match=match):
+        sb.solve(sb.USF(0.5, 0.6, 20.0), 32, **bad)
+
+
+def test_solve_refuses_N_below_the_critical_layer():
+    s = sb.USF(0.5, 0.6, 20.0)
+    need = critical_layer_N(s, 30.0)
+    with pytest.raises(ValueError, match=f"N >= {need}"):
+        sb.solve(s, need - 1, kx=30.0)
+
+
+def test_streamwise_refuses_bad_input():
+    s = sb.USF(0.5, 0.6, 20.0)
+    with pytest.raises(ValueError, match="kx_max"):
+        streamwise_dominant(s, kx_max=-1.0)
+    with pytest.raises(ValueError, match="kx_max"):
+        streamwise_dominant(s, kx_max=np.nan)
+    need = critical_layer_N(s, 10.0)
+    with pytest.raises(ValueError, match=f"N >= {need}"):
+        streamwise_dominant(s, kx_max=10.0, N=need - 2)
