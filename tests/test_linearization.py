@@ -208,3 +208,50 @@ def test_k_x_zero_operator_is_the_printed_loperator():
             assert set(got) == set(want)
             for key in want:
                 np.testing.assert_allclose(got[key], want[key], rtol=1e-13, atol=0)
+
+
+# ---- a non-uniform base state ----------------------------------------------------------
+
+def _smooth_profile():
+    from shearband_spectral.discretization.profile import Profile
+    from shearband_spectral.equations.base_flow import ChannelProfile
+    s = sb.USF(0.5, 0.6, 20.0)
+    y = chebyshev_nodes(40)
+    prof = {"phi": 0.5 + 0.08 * np.cos(np.pi * y) + 0.03 * y, "u": y + 0.1 * np.sin(2 * np.pi * y),
+            "v": 0.02 * np.cos(np.pi * y) ** 2, "T": float(s.T0) * (1 + 0.2 * np.sin(np.pi * y + 0.3))}
+    return ChannelProfile(*(Profile.from_values(prof[w]) for w in FIELDS), 0.6, 20.0)
+
+
+@pytest.mark.parametrize("kx", [0.0, 0.3, 1.0])
+def test_operator_about_a_variable_base_state_is_the_jacobian(kx):
+    """Any smooth x-independent base state (here not steady, so the inertia
+    term acts too): the generated operator is the complex-step Jacobian."""
+    base = _smooth_profile()
+    y, x, dx, dy = _grid(kx)
+    ny = 64
+    y = chebyshev_nodes(ny)
+    Dy = differentiation_matrices(ny, order=1)[0]
+    dy = lambda a: Dy @ a  # noqa: E731
+    rng = np.random.default_rng(11)
+    f = _random_f(rng)
+    phase = np.exp(1j * kx * x)[None, :]
+    fields = {w: base.profiles[w](y)[:, None] + 1j * H_STEP * np.real(C.chebval(2 * y, f[w])[:, None] * phase)
+              for w in FIELDS}
+    rhs = right_hand_side(fields, dx, dy, base.model, base.e, base.H, base.effects, base.reference_usf())
+    jac = {w: np.imag(rhs[w]) / H_STEP for w in FIELDS}
+    lin = _apply(linear_terms(base), f, kx, y)
+    scale = max(np.max(np.abs(jac[w])) for w in FIELDS)
+    worst = max(np.max(np.abs(jac[w] - np.real(lin[w][:, None] * phase))) for w in FIELDS) / scale
+    assert worst < 1e-10
+    assert any(t.name == "inertia" for t in linear_terms(base))
+
+
+@pytest.mark.parametrize("kx", [0.0, 0.5])
+def test_usf_as_a_profile_gives_the_usf_spectrum(kx):
+    from shearband_spectral.equations.base_flow import ChannelProfile
+    s = sb.USF(0.5, 0.6, 20.0)
+    prof = ChannelProfile.from_usf(s)
+    a = sb.solve(s, 48, kx=kx, crosscheck=False)
+    b = sb.solve(prof, 48, kx=kx, crosscheck=False)
+    n = min(len(a), len(b), 12)
+    np.testing.assert_allclose(b.eigenvalues[:n], a.eigenvalues[:n], rtol=1e-12, atol=1e-15)

@@ -56,7 +56,10 @@ class UnresolvedModesError(ValueError):
 
 def rate_scale(state) -> float:
     """The spectrum's natural rate a30 = f5 √T0 / φ0 (thermal relaxation of a
-    uniform T'), used to judge |ω| near 0 on an absolute footing."""
+    uniform T'; of the reference USF for a non-uniform base state), used to
+    judge |ω| near 0 on an absolute footing."""
+    if hasattr(state, "reference_usf"):
+        state = state.reference_usf()
     return float(dispersion_parts(state, 1)["a30"])
 
 
@@ -78,11 +81,17 @@ def critical_layer_N(state, kx: float) -> int:
 
 
 def _check_state(state):
+    from ..equations.base_flow import ChannelProfile
     from ..physics.base_state import USF
-    if not isinstance(state, USF):
-        raise ValueError(f"state must be a USF, got {type(state).__name__}")
+    if not isinstance(state, (USF, ChannelProfile)):
+        raise ValueError(f"state must be a USF or a ChannelProfile, got {type(state).__name__}")
     if not state.scalar:
         raise ValueError(f"solve needs a single state (scalar phi, e, H), got shape {state.shape}")
+
+
+def _uniform(state) -> bool:
+    from ..physics.base_state import USF
+    return isinstance(state, USF)
 
 
 def _eigs(method, state, N, k, sigma, kx):
@@ -104,16 +113,16 @@ _FAMILY_CACHE: "OrderedDict[tuple, object]" = OrderedDict()
 def family(method: str, state, N: int, streamwise: bool):
     """The assembled k_x-polynomial parts for (method, state, N), cached: the
     resolution check, recoveries and k_x sweeps reuse one assembly."""
-    key = (method, N, bool(streamwise), float(state.phi), float(state.e), float(state.H), state.model,
-           state.effects)
-    fam = _FAMILY_CACHE.get(key)
-    if fam is None:
-        fam = _FAMILY_CACHE[key] = FAMILIES[method](state, N, streamwise=streamwise)
+    key = ((method, N, bool(streamwise), float(state.phi), float(state.e), float(state.H), state.model,
+            state.effects) if _uniform(state) else (method, N, bool(streamwise), id(state)))
+    hit = _FAMILY_CACHE.get(key)
+    if hit is None or hit[0] is not state and not _uniform(state):
+        hit = _FAMILY_CACHE[key] = (state, FAMILIES[method](state, N, streamwise=streamwise))
         while len(_FAMILY_CACHE) > 16:
             _FAMILY_CACHE.popitem(last=False)
     else:
         _FAMILY_CACHE.move_to_end(key)
-    return fam
+    return hit[1]
 
 
 def _sorted(lam, Z=None):
@@ -206,11 +215,12 @@ def solve(state, N: int = 64, method: str = "ultraspherical", k: int | None = No
     notes: list = []
     # identity (which exact mode is it?) is judged more loosely than accuracy
     # (how close is it?): a mode 1e-7 off its L1 value is that mode, inaccurate
-    ctx = dict(method=method, state=state, N=N, N2=N2, sigma=sigma, kx=kx, drift_tol=drift_tol,
+    exact = kx == 0 and _uniform(state)     # the exact families (L1, wall modes) exist
+    ctx = dict(method=method, state=state, N=N, N2=N2, sigma=sigma, kx=kx, drift_tol=drift_tol, exact=exact,
                drift_floor=drift_floor, floor=floor, tol=float(crosscheck_tol), k=k,
                match_tol=max(MATCH_TOL, 100.0 * float(crosscheck_tol)))
     labels = _labels(ctx, modes, lam, Z)
-    if kx == 0:
+    if exact:
         miss, at_acc = missing_exact(state, lam, N, ctx["match_tol"], floor)
         reference_name = "exact: L1 + boundary determinant"
     else:
@@ -225,7 +235,7 @@ def solve(state, N: int = 64, method: str = "ultraspherical", k: int | None = No
         miss = _inside_window(miss, lam, sigma)
     if miss and recover:
         need = max((minimum_N(b) for _, b in miss if b is not None and b > resolvable_beta(N)), default=0)
-        if kx == 0 and not at_acc and N < need <= MAX_REFINE:
+        if exact and not at_acc and N < need <= MAX_REFINE:
             # a missing mode's β needs a finer grid: solve there (no shift at N can resolve it)
             spec = solve(state, need, method, k, target, kx=kx, resolution_tol=resolution_tol,
                          crosscheck_tol=crosscheck_tol, n_check=n_check, recover=True, crosscheck=crosscheck)
@@ -240,10 +250,10 @@ def solve(state, N: int = 64, method: str = "ultraspherical", k: int | None = No
             raise UnresolvedModesError(_refusal(state, method, N, kx, miss, at_acc))
     rel = labels["relative_difference"]
     worst = float(np.max(rel[:n_check])) if lam.size else np.inf
-    if kx != 0 and not crosscheck:
+    if not exact and not crosscheck:
         worst = np.nan
     nmiss = len(miss) + int(at_acc)
-    ok = bool(lam.size and (worst <= crosscheck_tol or (kx != 0 and not crosscheck)) and nmiss == 0
+    ok = bool(lam.size and (worst <= crosscheck_tol or (not exact and not crosscheck)) and nmiss == 0
               and not np.any(labels["family"][:n_check] == "unmatched"))
     if not ok:
         why = (f"{nmiss} reference mode(s) less stable than the reported leading one were not resolved" if nmiss
@@ -267,16 +277,17 @@ def _labels(ctx, modes, lam, Z) -> dict:
     scale = getattr(modes, "field_scale", None)
     beta_ef, share = identify_modes(modes, Z, scale)
     coeffs = modes.coefficients(Z) if Z.shape[1] else {}
-    if ctx["kx"] == 0:
+    if ctx["exact"]:
         family, beta, det, ref, rel = match(ctx["state"], lam, beta_ef, share, ctx["N"], ctx["match_tol"],
                                             ctx["floor"])
         par = parity_of(coeffs, scale) if Z.shape[1] else np.zeros(0, dtype=object)
     else:
         m = lam.size
-        family = np.full(m, "streamwise", dtype=object)
+        family = np.full(m, "streamwise" if ctx["kx"] != 0 else "profile", dtype=object)
         beta, det = np.full(m, -1), np.zeros(m, dtype=bool)
         ref, rel = np.full(m, np.nan + 0j), np.full(m, np.nan)
-        par = streamwise_class(lam, ctx["tol"], ctx["floor"])
+        par = (streamwise_class(lam, ctx["tol"], ctx["floor"]) if ctx["kx"] != 0
+               else parity_of(coeffs, scale) if Z.shape[1] else np.zeros(0, dtype=object))
     return {"family": family, "beta": beta, "beta_determined": det, "reference": ref,
             "relative_difference": rel, "purity": share, "parity": par}
 
@@ -346,7 +357,7 @@ def _recover(ctx, modes, lam, Z, near, labels, miss):
     lam, order = _sorted_index(lam)
     Z, near = Z[:, order], near[order]
     labels = _labels(ctx, modes, lam, Z)
-    if ctx["kx"] == 0:
+    if ctx["exact"]:
         miss, _ = missing_exact(ctx["state"], lam, ctx["N"], ctx["match_tol"], ctx["floor"])
     else:
         ref = np.array([w for w, _ in miss])
