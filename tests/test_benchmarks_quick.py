@@ -1,4 +1,4 @@
-"""Smoke test of the accuracy-and-cost benchmarks (issue 6): ``benchmarks/run.py
+"""Smoke test of the accuracy-and-cost benchmarks: ``benchmarks/run.py
 --quick`` runs in a subprocess into a temporary directory and writes
 well-formed CSVs, the PNGs and summary.md.  No timing is asserted."""
 import csv

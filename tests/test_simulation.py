@@ -1,10 +1,12 @@
-"""Nonlinear simulation of eq. 2deqs (issue 8): the linear phase grows at the
+"""Nonlinear simulation of eq. 2deqs: the linear phase grows at the
 eigenvalue, mass is conserved to round-off, a stable USF decays, the effect
 switches act on the nonlinear equations consistently with eq. Loperator,
-out-of-domain states stop cleanly, and checkpoints resume exactly.
+out-of-domain states stop cleanly, checkpoints resume exactly, and SIGINT /
+SIGTERM stop a run leaving only whole files and a checkpoint that resumes to
+the uninterrupted result.
 
 None of these tests needs Dedalus (the integrator is scipy's BDF on a
-Chebyshev collocation; see the module docstring for why)."""
+Chebyshev collocation; ``analysis.simulation.stepping`` says why)."""
 import json
 
 import h5py
@@ -285,3 +287,211 @@ def test_no_dedalus_needed():
             "simulate(sb.USF(0.5, 0.6, 20.0), 40.0, 20.0, 16, quiet=True); print('dedalus' in sys.modules)")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert out.stdout.strip() == "False"
+
+
+# ------------------------------------------------------------- interrupts (SIGINT, SIGTERM)
+
+# 10 checkpoint segments of ~0.1 s each at N = 16, so a signal sent when the first
+# checkpoint appears lands mid-run; formats without PNG keep the reruns short
+STOP_ARGS = dict(t_end=200.0, dt=2.0, N=16)
+STOP_KW = dict(init={"mode": 1, "amplitude": 1e-3}, checkpoint_every=20.0, snapshot_every=40.0,
+               formats=("json", "csv", "hdf5", "netcdf"))
+DRIVER = ("import json, sys\n"
+          "import shearband_spectral as sb\n"
+          "from shearband_spectral.analysis.simulation import simulate\n"
+          "a, kw = json.loads(sys.argv[2]), json.loads(sys.argv[3])\n"
+          "simulate(sb.USF(0.5, 0.6, 20.0), a['t_end'], a['dt'], a['N'], out=sys.argv[1], quiet=True, **kw)\n"
+          "print('finished')\n")
+
+
+def run_stop(out, **extra):
+    return simulate(sb.USF(*UNSTABLE), STOP_ARGS["t_end"], STOP_ARGS["dt"], STOP_ARGS["N"], out=out, quiet=True,
+                    **STOP_KW, **extra)
+
+
+@pytest.fixture(scope="module")
+def uninterrupted(tmp_path_factory):
+    return run_stop(tmp_path_factory.mktemp("uninterrupted"))
+
+
+def assert_same_run(r, ref):
+    """Bit for bit: samples, every series, snapshots, final state, counts."""
+    assert r.status == ref.status == "completed"
+    np.testing.assert_array_equal(r.t, ref.t)
+    assert set(r.series) == set(ref.series)
+    for k in ref.series:
+        np.testing.assert_array_equal(r.series[k], ref.series[k])
+    np.testing.assert_array_equal(r.snapshot_t, ref.snapshot_t)
+    for k in ("phi", "u", "v", "T"):
+        np.testing.assert_array_equal(r.snapshots[k], ref.snapshots[k])
+        np.testing.assert_array_equal(r.final[k], ref.final[k])
+    np.testing.assert_array_equal(r.final["X"], ref.final["X"])
+    assert r.final["t"] == ref.final["t"]
+    assert (r.steps, r.nfev, r.restarts) == (ref.steps, ref.nfev, ref.restarts)
+
+
+def assert_only_whole_files(out, expected):
+    names = sorted(p.name for p in out.iterdir())
+    assert not [n for n in names if n.startswith(".") or n.endswith(".tmp")], names    # no temporary file
+    assert names == sorted(expected), names
+    for n in names:                                                      # every file opens completely
+        p = out / n
+        if n.endswith(".npz"):
+            with np.load(p) as z:
+                [z[k] for k in z.files]
+        elif n.endswith(".h5"):
+            with h5py.File(p) as h:
+                h["final/phi"][()]
+        elif n.endswith(".json"):
+            json.loads(p.read_text())
+
+
+def checkpoint_meta(out):
+    with np.load(out / "checkpoint.npz") as z:
+        return json.loads(str(z["meta"]))
+
+
+@pytest.mark.parametrize("signame", ["SIGINT", "SIGTERM"])
+def test_signal_stops_the_run_cleanly_and_the_rerun_resumes_exactly(signame, tmp_path, uninterrupted):
+    """A real signal to a simulation in its own process, once its first
+    checkpoint exists: the process stops before finishing, by that signal
+    (simulate hands it on to Python's default handling: KeyboardInterrupt for
+    SIGINT, termination for SIGTERM), after saying where to resume; it leaves
+    only the complete checkpoint of a segment boundary, and rerunning the same
+    call gives the uninterrupted run bit for bit."""
+    import signal
+    import subprocess
+    import sys
+    import time
+    sig = getattr(signal, signame)
+    out = tmp_path / "run"
+
+    def default_signals():              # as from an interactive shell (a background job inherits SIGINT ignored)
+        signal.signal(signal.SIGINT, signal.SIG_DFL)
+        signal.signal(signal.SIGTERM, signal.SIG_DFL)
+
+    p = subprocess.Popen([sys.executable, "-c", DRIVER, str(out), json.dumps(STOP_ARGS), json.dumps(STOP_KW)],
+                         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, preexec_fn=default_signals)
+    deadline = time.time() + 60
+    while not (out / "checkpoint.npz").exists() and p.poll() is None and time.time() < deadline:
+        time.sleep(0.005)
+    assert p.poll() is None, p.communicate()
+    p.send_signal(sig)
+    sent = time.time()
+    stdout, stderr = p.communicate(timeout=60)
+    assert time.time() - sent < 10
+    assert p.returncode == -sig, (p.returncode, stderr)       # ended by the signal itself
+    assert "finished" not in stdout
+    assert f"interrupted by {signame}" in stderr and "rerun with the same arguments to resume" in stderr
+    if signame == "SIGINT":
+        assert stderr.rstrip().endswith("KeyboardInterrupt")
+    # stopped mid-run: a checkpoint at a segment boundary, no output file written yet
+    assert_only_whole_files(out, ["checkpoint.npz"])
+    meta = checkpoint_meta(out)
+    assert meta["status"] == "running" and 0 < meta["t"] < STOP_ARGS["t_end"]
+    assert meta["t"] % STOP_KW["checkpoint_every"] == 0
+    resumed = run_stop(out)
+    assert resumed.steps > meta["steps"]                     # it did continue from the checkpoint
+    assert_same_run(resumed, uninterrupted)
+    assert_only_whole_files(out, ["checkpoint.npz", "summary.json", "timeseries.csv", "final_profiles.csv",
+                                  "simulation.h5", "simulation.nc"])
+    with h5py.File(out / "simulation.h5") as h:
+        np.testing.assert_array_equal(h["timeseries/amplitude"][()], uninterrupted.series["amplitude"])
+        np.testing.assert_array_equal(h["final/phi"][()], uninterrupted.final["phi"])
+
+
+class _CallerStop(Exception):
+    """What the caller's own SIGTERM handler raises in the tests below."""
+
+
+@pytest.fixture
+def caller_sigterm_handler():
+    import signal
+
+    def handler(signum, frame):
+        raise _CallerStop(signum)
+    old = signal.signal(signal.SIGTERM, handler)
+    yield
+    signal.signal(signal.SIGTERM, old)
+
+
+def test_a_signal_during_a_checkpoint_write_waits_for_the_file(tmp_path, monkeypatch, uninterrupted,
+                                                               caller_sigterm_handler):
+    """SIGTERM raised in the middle of writing the second checkpoint: the file
+    is finished and moved into place first, then the run stops and the signal
+    reaches the caller's handler; the rerun resumes from that checkpoint."""
+    import signal
+    from shearband_spectral.analysis.simulation import checkpoints
+    real, calls = checkpoints._atomic_bytes, []
+
+    def write(path, data):
+        calls.append(path)
+        if len(calls) == 2:
+            signal.raise_signal(signal.SIGTERM)      # delivered now, inside the write
+        return real(path, data)
+
+    monkeypatch.setattr(checkpoints, "_atomic_bytes", write)
+    out = tmp_path / "run"
+    with pytest.raises(_CallerStop):
+        run_stop(out)
+    assert len(calls) == 2
+    assert_only_whole_files(out, ["checkpoint.npz"])
+    meta = checkpoint_meta(out)
+    assert meta["t"] == 2 * STOP_KW["checkpoint_every"] and meta["status"] == "running"
+    monkeypatch.setattr(checkpoints, "_atomic_bytes", real)
+    assert_same_run(run_stop(out), uninterrupted)
+
+
+def test_a_signal_during_an_output_write_waits_for_the_file(tmp_path, monkeypatch, uninterrupted,
+                                                            caller_sigterm_handler):
+    """SIGTERM while simulation.h5 is written after the last segment: the HDF5
+    file is completed, nothing after it is started, and the rerun (nothing left
+    to integrate) writes the rest with the same numbers."""
+    import signal
+    from shearband_spectral.analysis.simulation import outputs
+    real = outputs._write_hdf5
+
+    def write(result, path):
+        signal.raise_signal(signal.SIGTERM)
+        return real(result, path)
+
+    monkeypatch.setattr(outputs, "_write_hdf5", write)
+    out = tmp_path / "run"
+    with pytest.raises(_CallerStop):
+        run_stop(out)
+    # the CSVs and the HDF5 file are whole; NetCDF and the summary were not begun
+    assert_only_whole_files(out, ["checkpoint.npz", "timeseries.csv", "final_profiles.csv", "simulation.h5"])
+    assert checkpoint_meta(out)["status"] == "completed"
+    with h5py.File(out / "simulation.h5") as h:
+        np.testing.assert_array_equal(h["timeseries/amplitude"][()], uninterrupted.series["amplitude"])
+    monkeypatch.setattr(outputs, "_write_hdf5", real)
+    again = run_stop(out)
+    assert_same_run(again, uninterrupted)
+    assert (out / "summary.json").is_file() and (out / "simulation.nc").is_file()
+
+
+def test_handlers_are_restored_and_ignored_signals_stay_ignored():
+    """simulate's handlers exist only while it runs, never replace an
+    ignored signal, and are not installed outside the main thread (where
+    Python delivers no signals)."""
+    import signal
+    import threading
+    from shearband_spectral.analysis.simulation.interrupts import interruptible
+    old_int, old_term = signal.getsignal(signal.SIGINT), signal.getsignal(signal.SIGTERM)
+    try:
+        signal.signal(signal.SIGTERM, signal.SIG_IGN)
+        with interruptible():
+            assert signal.getsignal(signal.SIGTERM) is signal.SIG_IGN
+            assert signal.getsignal(signal.SIGINT) is not old_int
+        assert signal.getsignal(signal.SIGINT) is old_int and signal.getsignal(signal.SIGTERM) is signal.SIG_IGN
+    finally:
+        signal.signal(signal.SIGTERM, old_term)
+    seen = []
+
+    def in_thread():
+        seen.append(simulate(sb.USF(*UNSTABLE), 40.0, 20.0, 16, quiet=True).status)
+    t = threading.Thread(target=in_thread)
+    t.start()
+    t.join()
+    assert seen == ["completed"]
+    assert signal.getsignal(signal.SIGINT) is old_int and signal.getsignal(signal.SIGTERM) is old_term
