@@ -1,6 +1,6 @@
 name: simulate_past_onset
 description: >
-  Nonlinear simulation of eq. 2deqs past onset (issue 8): phi = 0.5, e = 0.6, H = 40, about
+  Nonlinear simulation of eq. 2deqs past onset: phi = 0.5, e = 0.6, H = 40, about
   3.2 H_c (H_c = 12.54).  Modes beta = 1, 2, 3 are unstable (omega = 3.44e-4, 8.87e-4, 3.55e-4).
   The start is the USF plus 1e-4 times the beta = 1 eigenfunction; the linear phase grows at
   omega(beta = 1) (checked to 1 %), the faster beta = 2 takes over at t ~ 1e4 and the flow

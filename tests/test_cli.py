@@ -71,7 +71,7 @@ def test_run_writes_results_and_refuses_to_clobber(tmp_path):
     doc = json.loads((out / "results.json").read_text())
     assert doc["scene"]["parameters"]["phi"] == 0.5 and "shearband_spectral_version" in doc
     ev = doc["analyses"][0]["results"][0]["eigenvalues"][0]
-    assert set(ev) == {"re", "im", "beta"} and ev["beta"] == 1
+    assert {"re", "im", "beta"} <= set(ev) and ev["beta"] == 1
     assert ev["re"] == pytest.approx(sb.dominant(sb.USF(0.5, 0.6, 20)).omega.real, rel=1e-10)
     assert (out / "00_spectrum.csv").exists() and (out / "00_spectrum.png").read_bytes()[:4] == b"\x89PNG"
     assert not (out / ".progress").exists()
@@ -109,11 +109,12 @@ def test_dufour_off_changes_Hc_as_dropping_mu_predicts(tmp_path):
 
 @pytest.mark.parametrize("effect", sb.EFFECT_NAMES)
 def test_each_effect_changes_only_its_terms(effect):
-    from shearband_spectral.operators.terms import TERMS, INDEX
+    from printed_loperator import ENTRIES            # eq. Loperator as printed, with its effect tags
+    from shearband_spectral.operators.terms import INDEX
     from shearband_spectral.operators.ultraspherical import ultraspherical_pencil
     on, off = sb.USF(0.55, 0.7, 30), sb.USF(0.55, 0.7, 30, effects={effect: False})
     d = sb.reduced_matrix(on, 2) - sb.reduced_matrix(off, 2)
-    touched = {(INDEX[t.equation], INDEX[t.field]) for t in TERMS if t.effect == effect}
+    touched = {(INDEX[eq], INDEX[field]) for eq, field, _, _, _, tag in ENTRIES if tag == effect}
     assert touched
     for i in range(4):
         for j in range(4):

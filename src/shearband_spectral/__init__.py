@@ -21,10 +21,37 @@ from .analysis.neutral import neutral_curve, NeutralCurve
 from .analysis.maps import growth_rate_map, GrowthRateMap
 
 
-def run_scene(source, out=None, **kwargs):
-    """Do what ``shearband run`` does and return the results (see scenes.runner.run_scene)."""
+def run_scene(source, out=None, *, workers: int | None = None, overwrite: bool = False, quiet: bool = True,
+              executor: str | None = None, address: str | None = None):
+    """Do what ``shearband run`` does and return the results.
+
+    Parameters
+    ----------
+    source : path, mapping or Scene
+        A scene YAML file, the mapping it would load to, or a ``Scene``.
+    out : path, optional
+        Output directory; default the scene's ``output.dir``, else ``out/<name>``.
+        An unfinished run of the same scene there is resumed.
+    workers : int, optional
+        Local worker processes; default the scene's ``executor.workers``.
+    overwrite : bool
+        Replace an existing output directory of an earlier run.
+    quiet : bool
+        No progress bar (the bar only ever shows on a terminal).
+    executor : {"serial", "processes", "dask"}, optional
+        Overrides the scene's ``executor.kind``.
+    address : str, optional
+        dask scheduler address (default: a LocalCluster).
+
+    Returns
+    -------
+    SceneResults
+        Its ``ok`` is False and ``failed`` names every result that failed its
+        own check (a ``SceneCheckWarning`` says so too); see
+        ``scenes.runner.run_scene``.
+    """
     from .scenes.runner import run_scene as _run
-    return _run(source, out, **kwargs)
+    return _run(source, out, workers=workers, overwrite=overwrite, quiet=quiet, executor=executor, address=address)
 
 __all__ = [
     "GDL", "GDLCoefficients", "USF", "Effects", "EFFECT_NAMES", "PairCorrelation", "cumulant",

@@ -1,13 +1,17 @@
 """File writing (no science): JSON, CSV, PNG and any library writer, atomically: every file appears whole or not at all —
 a temp file in the same directory, flushed and fsynced, then ``os.replace``.
-Used by every layer that writes (simulation checkpoints, scene outputs)."""
+Used by every layer that writes (simulation checkpoints, scene outputs).
+
+The temp file is created with mode 0o666 filtered by the process umask, like
+any ``open(path, "w")``: the finished file gets the permissions the user
+asked for (``tempfile.mkstemp`` would make every output private, 0o600)."""
 from __future__ import annotations
 
 import csv
 import io
 import json
 import os
-import tempfile
+import secrets
 from pathlib import Path
 
 import numpy as np
@@ -18,8 +22,7 @@ def atomic_write_with(path, writer) -> Path:
     NetCDF, numpy), then move the finished file into place."""
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
-    os.close(fd)
+    tmp = _new_temp(path)
     try:
         writer(tmp)
         with open(tmp, "rb") as fh:
@@ -32,6 +35,20 @@ def atomic_write_with(path, writer) -> Path:
             pass
         raise
     return path
+
+
+def _new_temp(path: Path) -> str:
+    """Create an empty, unique ``.NAME.XXXX.tmp`` next to ``path`` (O_EXCL, so
+    never someone else's file) with the umask's permissions."""
+    for _ in range(100):
+        tmp = path.parent / f".{path.name}.{secrets.token_hex(6)}.tmp"
+        try:
+            fd = os.open(tmp, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o666)
+        except FileExistsError:
+            continue
+        os.close(fd)
+        return str(tmp)
+    raise FileExistsError(f"could not create a unique temporary file next to {str(path)!r}")
 
 
 def atomic_write_bytes(path, data: bytes) -> Path:
@@ -78,7 +95,8 @@ def write_json(path, obj) -> Path:
 
 def write_csv(path, columns: dict) -> Path:
     """Columns of equal length; complex columns are split into _re and _im;
-    floats written with repr precision (17 significant digits)."""
+    floats written with repr precision (17 significant digits); None as an
+    empty field (e.g. no grid N for an analytic result)."""
     cols = {}
     for name, values in columns.items():
         arr = np.asarray(values)
@@ -92,7 +110,7 @@ def write_csv(path, columns: dict) -> Path:
     buf = io.StringIO()
     w = csv.writer(buf, lineterminator="\n")
     w.writerow(cols)
-    fmt = lambda v: repr(float(v)) if isinstance(v, (float, np.floating)) else str(v)
+    fmt = lambda v: "" if v is None else repr(float(v)) if isinstance(v, (float, np.floating)) else str(v)
     for row in zip(*(np.atleast_1d(v).tolist() for v in cols.values())):
         w.writerow([fmt(v) for v in row])
     return atomic_write_text(path, buf.getvalue())

@@ -15,6 +15,11 @@ from ..physics.gdl import GDL
 from .dominant import dominant_over_widths as _dominant_over_widths
 
 AXES = ("phi", "e", "H")
+COORD_ATTRS = {  # for labelled (xarray / NetCDF) output
+    "phi": {"long_name": "mean solid fraction phi_0", "units": "1"},
+    "e": {"long_name": "restitution coefficient e", "units": "1"},
+    "H": {"long_name": "channel width H = h/d", "units": "particle diameters"},
+}
 
 
 @dataclass
@@ -32,6 +37,34 @@ class GrowthRateMap:
     @property
     def growth_rate(self) -> np.ndarray:
         return self.omega.real
+
+    def to_xarray(self):
+        """An ``xarray.Dataset`` of this map: dimensions named by ``axes``
+        (phi, e, H) with their values as coordinates, the fixed parameter as a
+        scalar coordinate, and ``growth_rate`` (Re ω^d), ``frequency``
+        (Im ω^d), ``beta`` and ``at_limit`` as variables.  Units follow the
+        paper's scaling (time by the inverse shear rate h/U_w, lengths of H by
+        the particle diameter).  The map is on the analytic path (the exact 4×4
+        reduction L1, eq. Qmat, maximised over β): attributes ``method =
+        "analytic"``, ``crosscheck_ok = 1`` and ``missing = 0`` mean exact."""
+        import xarray as xr
+        dims = tuple(self.axes)
+        coords = {a: (a, np.asarray(v, float), dict(COORD_ATTRS[a])) for a, v in zip(dims, (self.x, self.y))}
+        coords.update({a: ((), float(v), dict(COORD_ATTRS[a])) for a, v in self.fixed.items()})
+        data = {
+            "growth_rate": (dims, self.omega.real, {"long_name": "dominant growth rate Re(omega^d)",
+                                                     "units": "shear rate U_w/h"}),
+            "frequency": (dims, self.omega.imag, {"long_name": "frequency Im(omega^d) of the dominant mode",
+                                                  "units": "shear rate U_w/h"}),
+            "beta": (dims, self.beta.astype(np.int32), {"long_name": "mode number beta of the dominant mode "
+                                                        "(0 where at_limit)", "units": "1"}),
+            "at_limit": (dims, self.at_limit.astype(np.int8), {"long_name": "1 where the supremum over beta is the "
+                                                               "accumulation point (q -> infinity)", "units": "1"}),
+        }
+        attrs = {"title": "dominant growth rate omega^d of uniform shear flow (GDL model)",
+                 "method": "analytic", "check": "exact (4x4 reduction L1, eq. Qmat, maximised over beta)",
+                 "crosscheck_ok": np.int8(1), "missing": np.int32(0)}
+        return xr.Dataset(data, coords=coords, attrs=attrs)
 
 
 def growth_rate_map(phi, e, H, model: GDL | None = None, effects=None) -> GrowthRateMap:

@@ -54,6 +54,34 @@ class NeutralCurve:
         return {self.parameter: self.param, self.variable: self.value,
                 "unstable_above": self.unstable_above.astype(int)}
 
+    def to_xarray(self, crosscheck_tol: float = 1e-8):
+        """An ``xarray.Dataset`` of the curve along a dimension ``point``: the
+        traced parameter (e.g. ``phi``) as a coordinate, the neutral value of
+        the root variable (e.g. ``H``) and ``unstable_above`` as variables, the
+        fixed parameter as a scalar coordinate.  Attributes record the plane,
+        the root method and its check: ``crosscheck`` (worst relative
+        difference to the other method at ``checked_points`` points) and
+        ``crosscheck_ok`` (1 when within ``crosscheck_tol``, or when there is
+        no point to check)."""
+        import xarray as xr
+        from .maps import COORD_ATTRS
+        coords = {self.parameter: ("point", np.asarray(self.param, float), dict(COORD_ATTRS[self.parameter])),
+                  **{a: ((), float(v), dict(COORD_ATTRS[a])) for a, v in self.fixed.items()}}
+        attrs_v = {**COORD_ATTRS[self.variable],
+                   "long_name": f"neutral {COORD_ATTRS[self.variable]['long_name']} (omega^d_r = 0)"}
+        data = {self.variable: ("point", np.asarray(self.value, float), attrs_v),
+                "unstable_above": ("point", np.asarray(self.unstable_above).astype(np.int8),
+                                   {"long_name": f"1 where the flow is unstable for {self.variable} above the "
+                                                 "neutral value", "units": "1"})}
+        checked = bool(self.checked_points) and np.isfinite(self.crosscheck)
+        ok = (not checked and self.param.size == 0) or (checked and self.crosscheck <= crosscheck_tol)
+        attrs = {"title": f"neutral curve omega^d_r = 0 in the ({self.variable}, {self.parameter}) plane",
+                 "plane": self.plane, "parameter": self.parameter, "variable": self.variable,
+                 "method": "analytic", "root_method": self.method,
+                 "crosscheck": float(self.crosscheck), "checked_points": np.int32(self.checked_points),
+                 "crosscheck_tol": float(crosscheck_tol), "crosscheck_ok": np.int8(ok), "missing": np.int32(0)}
+        return xr.Dataset(data, coords=coords, attrs=attrs)
+
 
 def _growth(vals, model, effects):
     s = USF(vals["phi"], vals["e"], vals["H"], model, effects)

@@ -84,10 +84,14 @@ class USF:
         return self.phi.ndim == 0
 
     def __repr__(self) -> str:
+        # switched-off effects change every eigenvalue: a repr (in warnings,
+        # error messages, logs) that hid them would describe another state
+        off = tuple(name for name, on in self.effects.as_dict().items() if not on)
+        tail = f", effects_off={off!r}" if off else ""
         if self.scalar:
             return (f"USF(phi={float(self.phi)!r}, e={float(self.e)!r}, H={float(self.H)!r}, "
-                    f"variant={self.model.variant!r})")
-        return f"USF(shape={self.shape}, variant={self.model.variant!r})"
+                    f"variant={self.model.variant!r}{tail})")
+        return f"USF(shape={self.shape}, variant={self.model.variant!r}{tail})"
 
     def with_width(self, H) -> "USF":
         """Same (φ, e, model, effects) at another channel width."""

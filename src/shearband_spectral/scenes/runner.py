@@ -6,6 +6,15 @@ with the same scene and DIR loads what is there and computes only the rest;
 the numbers are identical because each task is deterministic (fixed ARPACK
 start vectors, one BLAS thread).  When everything is done the figures, tables
 and ``results.json`` are written (each atomically) and ``.progress`` removed.
+
+Checks.  Every result carries its method, N and check status (see
+``tasks``); a result that failed its own check is listed in
+``SceneResults.failed`` (and in results.json), ``SceneResults.ok`` is False
+and a ``SceneCheckWarning`` is issued: such a run finishes, but loudly.
+
+Bad input met while running (a ``ValueError`` from the library, e.g. a grid
+too small for the dominant mode) leaves nothing behind: the output directory
+(or, when it existed, the progress store) this run created is removed.
 """
 from __future__ import annotations
 
@@ -15,6 +24,7 @@ import json
 import shutil
 import signal
 import sys
+import warnings
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -34,14 +44,30 @@ def shipped_scenes() -> dict:
     return {p.stem: p for p in sorted(SHIPPED.glob("*.yaml"))}
 
 
+class SceneCheckWarning(UserWarning):
+    """A scene finished, but some of its results failed their own checks."""
+
+
 @dataclass
 class SceneResults:
+    """What ``run_scene`` produced.
+
+    ``analyses[i]`` is ``{"type", "options", "results"}`` as in results.json;
+    ``failed`` lists the results that failed their own check, each as
+    ``{"analysis": i, "type", "where", "method", "N", "problem"}``; ``ok`` is
+    True when that list is empty."""
+
     out: Path
     scene: dict
     analyses: list
     files: list = field(default_factory=list)
     computed: int = 0
     reused: int = 0
+    failed: list = field(default_factory=list)
+
+    @property
+    def ok(self) -> bool:
+        return not self.failed
 
     def __getitem__(self, i):
         return self.analyses[i]
@@ -62,7 +88,8 @@ def _plan(scene: Scene, model: dict, out: Path):
         if kind == "spectrum":
             for j, (p, e, H) in enumerate(_points(params)):
                 jobs.append((f"p{j:06d}", ("spectrum_task", dict(model=model, phi=p, e=e, H=H, method=o.method,
-                             N=o.N, k=o.k, target=o.target, n_report=o.n_report))))
+                             N=o.N, k=o.k, target=o.target, n_report=o.n_report, crosscheck_tol=o.crosscheck_tol,
+                             recover=o.recover))))
         elif kind == "dominant":
             for j, (p, e, H) in enumerate(_points(params)):
                 jobs.append((f"p{j:06d}", ("dominant_task", dict(model=model, phi=p, e=e, H=H, method=o.method, N=o.N))))
@@ -80,9 +107,7 @@ def _plan(scene: Scene, model: dict, out: Path):
                 for j, p in enumerate(params.values("phi")):
                     jobs.append((f"r{j:06d}", ("map_row_task", dict(model=model, fixed=fixed,
                                  axis_values=[(p, e) for e in params.values("e")], H_values=None))))
-            pts = _points(params)
-            for j in np.unique(np.linspace(0, len(pts) - 1, o.check_points).astype(int)) if o.check_points else []:
-                p, e, H = pts[j]
+            for j, (p, e, H) in _check_points(params, axes, o.check_points):
                 jobs.append((f"w{j:06d}", ("wall_check_task", dict(model=model, phi=p, e=e, H=H, method=o.check_method))))
         elif kind == "neutral_curve":
             var_fixed = {"H-phi": "e", "H-e": "phi", "e-phi": "H"}[o.plane]
@@ -119,6 +144,26 @@ def _plan(scene: Scene, model: dict, out: Path):
                                                      formats=scene.output.formats))))
         plan.append((ai, kind, params, jobs))
     return plan
+
+
+def _check_points(params, axes, n):
+    """``n`` map points for the wall-bounded re-check, spread over the whole
+    plane: alternately along its two diagonals (so they cross the stable and
+    the unstable region and the neutral curve between them), as (index, point)."""
+    if not n:
+        return []
+    pts = _points(params)
+    vals = {a: params.values(a) for a in ("phi", "e", "H")}
+    nx, ny = len(vals[axes[0]]), len(vals[axes[1]])
+    out = {}
+    for k in range(n):
+        t = (k + 0.5) / n
+        i, j = round(t * (nx - 1)), round((t if k % 2 == 0 else 1 - t) * (ny - 1))
+        point = {a: vals[a][0] for a in vals}
+        point.update({axes[0]: vals[axes[0]][i], axes[1]: vals[axes[1]][j]})
+        q = (point["phi"], point["e"], point["H"])
+        out[pts.index(q)] = q
+    return sorted(out.items())
 
 
 def _fingerprint(resolved: dict) -> str:
@@ -160,8 +205,36 @@ def run_scene(source, out=None, *, workers: int | None = None, overwrite: bool =
               executor: str | None = None, address: str | None = None) -> SceneResults:
     """Do what ``shearband run`` does; return the results.
 
-    ``source`` is a path, YAML-loaded mapping or Scene.  ``out`` overrides the
-    scene's output.dir (default ``out/<scene name>``)."""
+    Parameters
+    ----------
+    source : path, mapping or Scene
+        A scene YAML file, the mapping it would load to, or a ``Scene``.
+    out : path, optional
+        Output directory; default the scene's ``output.dir``, else ``out/<name>``.
+        An unfinished run of the same scene there is resumed.
+    workers : int, optional
+        Local worker processes (more than 1 switches a serial scene to
+        ``processes``); default the scene's ``executor.workers``.
+    overwrite : bool
+        Replace an existing output directory of an earlier run.
+    quiet : bool
+        No progress bar (the bar only ever shows on a terminal).
+    executor : {"serial", "processes", "dask"}, optional
+        Overrides the scene's ``executor.kind``.
+    address : str, optional
+        dask scheduler address (default: a LocalCluster).
+
+    Returns
+    -------
+    SceneResults
+        ``ok`` is False and ``failed`` names every result that failed its own
+        check (a ``SceneCheckWarning`` says so too).
+
+    Raises
+    ------
+    SceneError
+        Invalid scene or unusable output directory (nothing is written).
+    """
     scene = load_scene(source)
     resolved = scene.model_dump(mode="json")
     resolved["analyses"] = [{a.kind: a.options.model_dump(mode="json")} for a in scene.analyses]
@@ -173,8 +246,33 @@ def run_scene(source, out=None, *, workers: int | None = None, overwrite: bool =
     model = dict(variant=scene.model.variant, phi_f=scene.model.phi_f, phi_c=scene.model.phi_c,
                  effects=scene.model.effects.model_dump())
     plan = _plan(scene, model, out)   # validates analysis/parameter combinations before any write
+    existed = out.exists()
+    resuming = not overwrite and (out / ".progress" / "scene.sha256").exists()
     progress = _prepare_dir(out, _fingerprint(resolved), overwrite)
+    try:
+        results = _run(scene, resolved, plan, out, progress, kind, nworkers, address, quiet)
+    except ValueError:
+        # bad input met by the library: leave nothing partial (a resumed
+        # run's earlier progress stays, the error is deterministic anyway)
+        if not existed:
+            shutil.rmtree(out, ignore_errors=True)
+        elif not resuming:
+            shutil.rmtree(progress, ignore_errors=True)
+        raise
+    if results.failed:
+        lines = "\n  ".join(describe_failure(f) for f in results.failed)
+        warnings.warn(f"scene {scene.name!r}: {len(results.failed)} result(s) failed their own checks:\n  {lines}",
+                      SceneCheckWarning, stacklevel=2)
+    return results
 
+
+def describe_failure(f: dict) -> str:
+    how = f" ({f['method']}, N={f['N']})" if f.get("N") is not None else (f" ({f['method']})" if f.get("method") else "")
+    where = f" {f['where']}" if f.get("where") else ""
+    return f"analyses[{f['analysis']}] {f['type']}{where}{how}: {f['problem']}"
+
+
+def _run(scene, resolved, plan, out, progress, kind, nworkers, address, quiet) -> SceneResults:
     done: dict = {}
     pending = []
     for ai, kind_a, _, jobs in plan:
@@ -206,6 +304,7 @@ def run_scene(source, out=None, *, workers: int | None = None, overwrite: bool =
         parts = [done[(ai, key)] for key, _ in jobs]
         entry = {"type": kind_a, "options": resolved["analyses"][ai][kind_a], "results": _assemble(kind_a, parts, params)}
         results.analyses.append(entry)
+        results.failed += _failures(ai, kind_a, entry["results"])
     fmt = scene.output.formats
     for ai, entry in enumerate(results.analyses):
         results.files += plots.write_outputs(ai, entry, out, fmt)
@@ -214,7 +313,8 @@ def run_scene(source, out=None, *, workers: int | None = None, overwrite: bool =
                 files = part.get("files", [])
                 results.files += [str(f) for v in (files.values() if isinstance(files, dict) else [files])
                                   for f in (v if isinstance(v, list) else [v])]
-    doc = {"shearband_spectral_version": __version__, "scene": resolved, "analyses": results.analyses}
+    doc = {"shearband_spectral_version": __version__, "ok": results.ok, "failed": results.failed,
+           "scene": resolved, "analyses": results.analyses}
     write_json(out / "results.json", doc)
     results.files.append(str(out / "results.json"))
     shutil.rmtree(progress, ignore_errors=True)
@@ -231,12 +331,36 @@ def _assemble(kind, parts, params):
         lim = np.array([p["at_limit"] for p in parts])
         if "H" in axes and axes[0] == "H":
             omega, beta, lim = omega.T, beta.T, lim.T
+        bad = [c for c in checks if c.get("problem")]
         return {"axes": axes, axes[0]: params.values(axes[0]), axes[1]: params.values(axes[1]),
                 "fixed": {a: params.values(a)[0] for a in ("phi", "e", "H") if a not in axes},
+                "method": "analytic", "N": None, "crosscheck": None, "missing": 0,
                 "growth_rate": omega.real.tolist(), "frequency": omega.imag.tolist(),
                 "beta": beta.tolist(), "at_limit": lim.tolist(), "wall_bounded_checks": checks,
-                "wall_bounded_worst": max([c["relative_difference"] for c in checks if not c["skipped"]],
-                                          default=None)}
+                "wall_bounded_worst": max([float(c["relative_difference"]) for c in checks if not c["skipped"]],
+                                          default=None),     # float(): a refused re-check is stored as "inf"
+                "wall_bounded_tol": checks[0].get("tol") if checks else None,
+                # the analytic map is exact for L1; its verdict is the wall-bounded re-check
+                "crosscheck_ok": True, "wall_recheck_ok": not bad, "problem": "; ".join(
+                    f"re-check at phi={c['phi']:g} e={c['e']:g} H={c['H']:g}: {c['problem']}" for c in bad)}
     if kind == "onset":
         return {"by_e": [p for p in parts if "phi_onset" in p], "by_H": [p for p in parts if "e_onset" in p]}
     return parts
+
+
+def _where(r: dict) -> str:
+    if all(k in r for k in ("phi", "e", "H")):
+        return f"phi={r['phi']:g} e={r['e']:g} H={r['H']:g}"
+    if "fixed" in r:
+        plane = f" ({r['plane']})" if "plane" in r else (f" ({r['axes'][0]} x {r['axes'][1]})" if "axes" in r else "")
+        return " ".join(f"{k}={v:g}" for k, v in r["fixed"].items()) + plane
+    return r.get("name", "")
+
+
+def _failures(ai: int, kind: str, res) -> list:
+    """The results of one analysis that failed their own check."""
+    if kind == "convergence":      # measures errors on purpose, see tasks.convergence_task
+        return []
+    rows = [res] if kind == "growth_rate_map" else (res["by_e"] + res["by_H"] if kind == "onset" else res)
+    return [{"analysis": ai, "type": kind, "where": _where(r), "method": r.get("method"), "N": r.get("N"),
+             "problem": r["problem"]} for r in rows if r.get("problem")]

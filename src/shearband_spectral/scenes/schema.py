@@ -1,9 +1,9 @@
 """Scene schema (pydantic v2).  A scene says what to compute and nothing more:
 only the analyses it lists run, with the effects it names.
 
-Errors name the key path, the offending value and what is allowed
-(``SceneError``); YAML is read with ``yaml.safe_load`` only, so tags cannot
-construct Python objects.
+Errors name the key path (and the line of the file), the offending value
+and what is allowed, all problems of a scene at once (``SceneError``); YAML
+is read with ``yaml.safe_load`` only, so tags cannot construct Python objects.
 """
 from __future__ import annotations
 
@@ -15,6 +15,7 @@ import yaml
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
 
 from ..physics.effects import EFFECT_NAMES
+from .problems import did_you_mean, fmt_loc, line_of, validate, yaml_error_message
 
 
 class SceneError(ValueError):
@@ -108,6 +109,10 @@ class SpectrumSpec(_Analysis):
     k: Annotated[int, Field(ge=1)] | None = None
     target: FiniteFloat | None = None
     n_report: Annotated[int, Field(ge=1)] = 12
+    # the solve's own check: tolerance on the leading modes against L1, and
+    # whether modes missing at N are recovered on a finer grid (else reported)
+    crosscheck_tol: Annotated[float, Field(gt=0, lt=1, allow_inf_nan=False)] = 1e-8
+    recover: bool = True
 
 
 class DominantSpec(_Analysis):
@@ -198,20 +203,23 @@ class AnalysisEntry(_Strict):
     options: Any
 
     @classmethod
-    def parse(cls, raw, where: str):
+    def parse(cls, raw, where: tuple):
+        """(entry or None, problems); problems are (location, message) pairs."""
         if isinstance(raw, str):
             kind, opts = raw, {}
         elif isinstance(raw, dict) and len(raw) == 1:
             kind, opts = next(iter(raw.items()))
             opts = {} if opts is None else opts
         else:
-            raise SceneError(f"{where}: each analysis is a name or a one-key mapping {{name: {{options}}}}, "
-                             f"got {raw!r}; allowed names: {sorted(ANALYSES)}")
+            return None, [(where, f"each analysis is a name or a one-key mapping {{name: {{options}}}}, "
+                                  f"got {raw!r}; allowed names: {sorted(ANALYSES)}")]
         if kind not in ANALYSES:
-            raise SceneError(f"{where}: unknown analysis {kind!r}; allowed: {sorted(ANALYSES)}")
+            return None, [(where, f"unknown analysis {kind!r}{did_you_mean(kind, ANALYSES)}; "
+                                  f"allowed: {sorted(ANALYSES)}")]
         if not isinstance(opts, dict):
-            raise SceneError(f"{where}.{kind}: options must be a mapping, got {opts!r}")
-        return cls(kind=kind, options=_validate(ANALYSES[kind], opts, f"{where}.{kind}"))
+            return None, [((*where, kind), f"options must be a mapping, got {opts!r}")]
+        options, problems = validate(ANALYSES[kind], opts, (*where, kind))
+        return (None if problems else cls(kind=kind, options=options)), problems
 
 
 class Output(_Strict):
@@ -240,85 +248,48 @@ class Scene(_Strict):
     executor: ExecutorSpec = ExecutorSpec()
 
 
-_BRANCH_TAGS = {"float", "int", "str", "bool", "list[float]", "list[int]", "Sweep", "none"}
-
-
-def _is_branch(part) -> bool:
-    return isinstance(part, str) and (part in _BRANCH_TAGS or part.startswith("function-") or "[" in part)
-
-
-def _fmt_loc(loc) -> str:
-    out = ""
-    for part in loc:
-        if _is_branch(part):
-            continue
-        out += f"[{part}]" if isinstance(part, int) else (f".{part}" if out else str(part))
+def _range_problems(params: Parameters, where: tuple, phi_c: float) -> list:
+    """Physical ranges of φ, e, H (φ's needs φ_c from the model)."""
+    rules = {"phi": (lambda v: 0 < v < phi_c, f"must lie in (0, phi_c={phi_c})"),
+             "e": (lambda v: 0 <= v < 1, "must lie in [0, 1); e = 1 has no uniform shear flow"),
+             "H": (lambda v: v > 0, "must be > 0, the channel width in particle diameters")}
+    out = []
+    for name, (ok, allowed) in rules.items():
+        vals = params.values(name)
+        bad = [v for v in vals if not ok(v)]
+        if bad:
+            count = f"; {len(bad)} of {len(vals)} values" if len(vals) > 1 else ""
+            out.append(((*where, name), f"{allowed} (got {bad[0]!r}{count})"))
     return out
 
 
-UNION_HELP = "must be a number, a list of numbers, or a sweep {start, stop, num, spacing: lin|log}"
+def _combination_problems(entry: AnalysisEntry, params: Parameters, where: tuple) -> list:
+    """What a single analysis needs of its (local or scene) parameters."""
+    if entry.kind == "growth_rate_map":
+        axes = [a for a in ("phi", "e", "H") if params.is_sweep(a)]
+        if len(axes) != 2:
+            return [(where, f"needs exactly two swept parameters (of phi, e, H), got {axes or 'none'}")]
+    return []
 
 
-def _validate(model_cls, data, where: str = ""):
+def _try(model_cls, raw, default):
     try:
-        return model_cls.model_validate(data)
-    except ValidationError as exc:
-        by_loc: dict = {}
-        for err in exc.errors():
-            loc = _fmt_loc(err["loc"])
-            loc = f"{where}.{loc}" if where and loc else (where or loc)
-            msg = err["msg"]
-            if err["type"] == "extra_forbidden":
-                allowed = sorted(model_cls_at(model_cls, [p for p in err["loc"][:-1] if not _is_branch(p)]).model_fields)
-                msg = f"unknown key; allowed keys: {allowed}"
-            by_loc.setdefault(loc, []).append((msg, err.get("input"), any(_is_branch(p) for p in err["loc"])))
-        lines = []
-        for loc, errs in by_loc.items():
-            if len(errs) > 1 and all(b for _, _, b in errs):
-                lines.append(f"{loc}: {UNION_HELP} (got {errs[0][1]!r})")
-            else:
-                lines.extend(f"{loc}: {m} (got {v!r})" for m, v, _ in errs)
-        raise SceneError("invalid scene:\n  " + "\n  ".join(dict.fromkeys(lines))) from None
+        return model_cls.model_validate(raw if raw is not None else {})
+    except ValidationError:
+        return default          # its problems are reported with the scene's
 
 
-def model_cls_at(model_cls, loc):
-    """The pydantic model class reached by following ``loc`` (for 'allowed keys')."""
-    cls = model_cls
-    for part in loc:
-        field = cls.model_fields.get(part) if isinstance(part, str) else None
-        if field is None:
-            continue
-        ann = field.annotation
-        for cand in getattr(ann, "__args__", (ann,)):
-            if isinstance(cand, type) and issubclass(cand, BaseModel):
-                cls = cand
-                break
-    return cls
-
-
-def _check_ranges(scene: Scene, mapping: dict):
-    """Physical ranges of parameters (need φ_c from the model)."""
-    def check(params: Parameters, where: str):
-        for v in params.values("phi"):
-            if not 0 < v < scene.model.phi_c:
-                raise SceneError(f"{where}.phi: must lie in (0, phi_c={scene.model.phi_c}) (got {v!r})")
-        for v in params.values("e"):
-            if not 0 <= v < 1:
-                raise SceneError(f"{where}.e: must lie in [0, 1); e = 1 has no uniform shear flow (got {v!r})")
-        for v in params.values("H"):
-            if not v > 0:
-                raise SceneError(f"{where}.H: must be > 0, the channel width in particle diameters (got {v!r})")
-    check(scene.parameters, "parameters")
-    for i, a in enumerate(scene.analyses):
-        p = getattr(a.options, "parameters", None)
-        if p is not None:
-            check(p, f"analyses[{i}].{a.kind}.parameters")
+_KINDS = {list: "a list", str: "a string", int: "a number", float: "a number", bool: "true/false"}
 
 
 def load_scene(source) -> Scene:
-    """A Scene from a path, YAML text or a mapping (validated; SceneError on failure)."""
+    """A Scene from a YAML file (path), a mapping, or a Scene (validated).
+
+    Every problem of the scene is reported at once in one ``SceneError``: key
+    path (and, for a file, its line), the value, what is allowed."""
     if isinstance(source, Scene):
         return source
+    path, root = None, None
     if isinstance(source, dict):
         data = source
     else:
@@ -328,20 +299,52 @@ def load_scene(source) -> Scene:
         except OSError as exc:
             raise SceneError(f"cannot read scene file {str(path)!r}: {exc.strerror}") from None
         try:
+            root = yaml.compose(text, Loader=yaml.SafeLoader)
             data = yaml.safe_load(text)
         except yaml.YAMLError as exc:
-            raise SceneError(f"{path}: not valid YAML (safe_load): {exc}") from None
+            raise SceneError(yaml_error_message(path, exc)) from None
+        if data is None:
+            raise SceneError(f"{path}: the scene file is empty (nothing but blanks or comments); a scene needs "
+                             "at least a list of analyses, e.g.\n  name: mine\n  analyses: [dominant]")
     if not isinstance(data, dict):
-        raise SceneError(f"a scene must be a YAML mapping of keys (name, model, parameters, analyses, output), "
-                         f"got {type(data).__name__}: {data!r}"[:300])
+        raise SceneError((f"{path}: " if path else "") + "a scene must be a YAML mapping of keys (name, model, "
+                         f"parameters, analyses, output), got {_KINDS.get(type(data), type(data).__name__)}: "
+                         f"{data!r}"[:300])
     data = dict(data)
     raw = data.pop("analyses", None)
+    problems, entries = [], []
     if raw is None:
-        raise SceneError("analyses: missing; list at least one of " + str(sorted(ANALYSES)))
-    if not isinstance(raw, list) or not raw:
-        raise SceneError(f"analyses: must be a non-empty list, got {raw!r}")
-    entries = [AnalysisEntry.parse(r, f"analyses[{i}]") for i, r in enumerate(raw)]
-    scene = _validate(Scene, {**data, "analyses": []})
+        problems.append((("analyses",), "missing; list at least one of " + str(sorted(ANALYSES))))
+    elif not isinstance(raw, list) or not raw:
+        problems.append((("analyses",), f"must be a non-empty list, got {raw!r}"))
+    else:
+        for i, r in enumerate(raw):
+            entry, errs = AnalysisEntry.parse(r, ("analyses", i))
+            entries.append(entry)
+            problems += errs
+    scene, errs = validate(Scene, {**data, "analyses": []})
+    problems += errs
+    # ranges and combinations, checked even when other keys are wrong
+    model = scene.model if scene else _try(ModelSpec, data.get("model"), ModelSpec())
+    params = scene.parameters if scene else _try(Parameters, data.get("parameters"), None)
+    if params is not None:
+        problems += _range_problems(params, ("parameters",), model.phi_c)
+    for i, entry in enumerate(entries):
+        if entry is None:
+            continue
+        where = ("analyses", i, entry.kind)
+        local = getattr(entry.options, "parameters", None)
+        if local is not None:
+            problems += _range_problems(local, (*where, "parameters"), model.phi_c)
+        if (local or params) is not None:
+            problems += _combination_problems(entry, local or params, where)
+    if problems:
+        found = [(line_of(root, loc) if root is not None else None, loc, msg) for loc, msg in dict.fromkeys(problems)]
+        found.sort(key=lambda f: f[0] or 0)      # file order (stable: key order without a file)
+        lines = [(f"line {line}: " if line else "") + (f"{fmt_loc(loc)}: " if loc else "") + msg
+                 for line, loc, msg in found]
+        head = f"invalid scene {str(path)!r}" if path else "invalid scene"
+        n = len(lines)
+        raise SceneError(f"{head} ({n} problem{'s' if n > 1 else ''}):\n  " + "\n  ".join(lines))
     scene.analyses = entries
-    _check_ranges(scene, data)
     return scene

@@ -1,0 +1,13 @@
+name: hard_at_phi_f
+description: >
+  Hard case 'at φ_f' of docs/robustness.md: one-sided (dense) derivative of χ. Dominant mode on the analytic path and on
+  every wall-bounded path that runs it (ultraspherical, collocation, dedalus), each cross-checked against L1.
+parameters: {phi: 0.69, e: 0.6, H: 40}
+analyses:
+  - dominant: {method: analytic}
+  - dominant: {method: ultraspherical}
+  - dominant: {method: collocation}
+  - dominant: {method: dedalus}
+output:
+  dir: out/hard_at_phi_f
+  formats: [json, csv]
