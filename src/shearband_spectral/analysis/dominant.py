@@ -28,12 +28,20 @@ class DominantMode(tuple):
     ω_∞ (q = πβ/H → ∞), not attained by any finite β; then ``beta`` is None.
     ``method`` records the path that produced it."""
 
-    def __new__(cls, omega, beta, at_accumulation_point=False, method="analytic", spectrum=None):
+    def __new__(cls, omega, beta, at_accumulation_point=False, method="analytic", spectrum=None,
+                beta_range=None):
         obj = super().__new__(cls, (omega, beta))
         obj.at_accumulation_point = bool(at_accumulation_point)
         obj.method = method
         obj.spectrum = spectrum
+        obj.beta_range = beta_range
         return obj
+
+    @property
+    def beta_determined(self) -> bool:
+        """False at the accumulation point and where the growth rate is flat in
+        β to round-off (``beta_range`` then holds the β that share it)."""
+        return self.beta is not None
 
     @property
     def omega(self):
@@ -44,14 +52,44 @@ class DominantMode(tuple):
         return self[1]
 
 
+FLAT_TOL = 1e-12      # relative: growth rates closer than this are one value to round-off
+
+
+def flat_range(state, beta: int, omega: complex, span: int = 64):
+    """(β_lo, β_hi): the contiguous β around ``beta`` whose least stable
+    eigenvalue equals ω^d to round-off (FLAT_TOL of max(|ω|, 1e-6 a30))."""
+    from ..solvers.solve import rate_scale
+    lo = max(1, beta - span)
+    betas = np.arange(lo, beta + span + 1)
+    w = least_stable(state, betas).real
+    tol = FLAT_TOL * max(abs(omega), 1e-6 * rate_scale(state))
+    same = np.abs(w - omega.real) <= tol
+    i = beta - lo
+    a = i
+    while a > 0 and same[a - 1]:
+        a -= 1
+    b = i
+    while b < same.size - 1 and same[b + 1]:
+        b += 1
+    return int(betas[a]), int(betas[b])
+
+
 def dominant_analytic(state, q_max: float = Q_MAX) -> DominantMode:
+    """ω^d over β from L1; β is reported only where it is determined: at the
+    accumulation point (β → ∞) and where ω^l(β) is flat to round-off over
+    several β (dilute states near ω_∞), ``beta`` is None and ``beta_range``
+    gives the flat set."""
     if not state.scalar:
         raise ValueError(f"dominant needs a single state, got shape {state.shape}")
     w, b, lim = dominant_over_widths(state.phi, state.e, np.array([float(state.H)]), state.model,
                                      state.effects, q_max=q_max)
     if lim[0]:
         return DominantMode(complex(w[0]), None, True)
-    return DominantMode(complex(w[0]), int(b[0]), False)
+    beta = int(b[0])
+    lo, hi = flat_range(state, beta, complex(w[0]))
+    if hi - lo >= 2:
+        return DominantMode(complex(w[0]), None, False, beta_range=(lo, hi))
+    return DominantMode(complex(w[0]), beta, False)
 
 
 def dominant_brute_force(state, q_max: float = Q_MAX) -> DominantMode:
@@ -80,14 +118,16 @@ def dominant(state, method: str = "analytic", N: int | None = None, **solve_kw) 
         return dominant_analytic(state)
     from ..solvers.solve import solve
     guide = dominant_analytic(state)
-    if guide.beta is None:
+    if guide.at_accumulation_point:
         raise ValueError("the supremum over beta is the accumulation point (q -> infinity); "
                          "no finite grid resolves it — use method='analytic'")
-    need = minimum_N(guide.beta)
+    # a flat spectrum: the least resolvable β of the flat set attains ω^d to round-off
+    guide_beta = guide.beta if guide.beta is not None else guide.beta_range[0]
+    need = minimum_N(guide_beta)
     if N is None:
         N = need
     elif N < need:
-        raise ValueError(f"N={N} is too small for the dominant mode beta={guide.beta} of {state!r}: "
+        raise ValueError(f"N={N} is too small for the dominant mode beta={guide_beta} of {state!r}: "
                          f"the minimum is N={need}")
     if N <= 160 and "k" not in solve_kw:
         spec = solve(state, N, method=method, **solve_kw)
@@ -96,8 +136,9 @@ def dominant(state, method: str = "analytic", N: int | None = None, **solve_kw) 
         solve_kw.setdefault("k", 6)
         solve_kw.setdefault("target", guide.omega.real)
         spec = solve(state, N, method=method, **solve_kw)
-    banding = np.nonzero(spec.beta >= 1)[0]
+    banding = np.nonzero((spec.family == "L1") & (spec.beta != 0))[0]
     if banding.size == 0:
         raise ValueError(f"no resolved mode with beta >= 1 at N={N} for {state!r}; increase N")
     i = int(banding[0])
-    return DominantMode(complex(spec.eigenvalues[i]), int(spec.beta[i]), False, method, spec)
+    beta = int(spec.beta[i]) if spec.beta_determined[i] and guide.beta is not None else None
+    return DominantMode(complex(spec.eigenvalues[i]), beta, False, method, spec, beta_range=guide.beta_range)

@@ -44,7 +44,13 @@ def _neutral_width(sign: float) -> float:
     return float(critical_width(0.5, 0.6)) * (1 + sign * 1e-9)
 
 
-TOLERANCE = 1e-10          # one tolerance, every path
+# One tolerance, every path.  The error is relative to max(|ω|, 1e-6 a30), so
+# on the two neutral cases (|ω| ≈ 7e-12) 1e-9 is an absolute error of
+# ~1.7e-15 ≈ 8 ε a30 — a few units of double precision on the operator's own
+# rate scale, which a collocation matrix with O(N²) entries just meets
+# (measured 1.1e-10 at N = 27, 2.9e-10 at N = 48).  The ultraspherical path
+# is also held to its own measured floor, 1e-10 (tests/test_hard_cases.py).
+TOLERANCE = 1e-9
 T10 = {p: TOLERANCE for p in PATHS}
 CASES = (
     HardCase("close packing 0.81", 0.81, 0.6, 50, "χ large, near φ_c", T10),

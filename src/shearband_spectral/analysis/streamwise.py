@@ -66,7 +66,8 @@ class StreamwiseDominant:
         (a k_x > 0 mode wins, ω_r > 0), or "stable" (ω_r ≤ 0 everywhere).
     spectrum : the checked ``Spectrum`` at the maximizer.
     banding : the k_x = 0 result (``dominant``).
-    kx_grid, omega_grid : the leading eigenvalue along the continuation.
+    kx_grid, omega_grid, resolved : the leading eigenvalue along the
+        continuation and whether each passed the resolution check.
     long_wave_limit : True when the supremum over k_x > 0 is the neutral
         long-wave density mode (Re ω → 0⁻ as k_x → 0⁺, not attained).
     """
@@ -80,6 +81,7 @@ class StreamwiseDominant:
     banding: object
     kx_grid: np.ndarray
     omega_grid: np.ndarray
+    resolved: np.ndarray
     N: int
     method: str
     long_wave_limit: bool = False
@@ -95,45 +97,71 @@ class StreamwiseDominant:
                 "notes": list(self.notes)}
 
 
-def _leading(fam, kx, sigma, k=6):
-    """Least stable eigenvalue at k_x among all (dense) — unchecked."""
-    lam, Z = dense_eigs(fam.pencil(kx), sigma)
-    i = int(np.argmax(lam.real))
-    return lam[i], Z[:, i]
+RESOLVED = 1e-8     # drift between N and N_check accepted along a k_x sweep
 
 
-def _follow(fam, kx, prev, x0, scale):
-    """The mode continuing ``prev`` to k_x: inverse iteration from the previous
-    eigenvector, shifted a little off it (never on an eigenvalue)."""
-    sigma = prev + 1e-7 * max(abs(prev), scale)
+def _drift(a, b, scale):
+    return abs(a - b) / max(abs(a), 1e-3 * scale)
+
+
+def _leading_resolved(fams, kx, sigma, scale):
+    """The least stable eigenvalue at k_x that the finer grid reproduces
+    (dense solves at N and N_check); None when none is resolved."""
+    lam, Z = dense_eigs(fams[0].pencil(kx), sigma)
+    mu, Z2 = dense_eigs(fams[1].pencil(kx), sigma)
+    order = np.argsort(-lam.real)
+    for i in order[: max(12, lam.size // 4)]:
+        j = int(np.argmin(np.abs(mu - lam[i])))
+        if _drift(lam[i], mu[j], scale) <= RESOLVED:
+            return lam[i], Z[:, i], Z2[:, j]
+    return None
+
+
+def _follow(fam, kx, guess, x0, scale):
+    """The mode continuing to k_x: inverse iteration from the previous
+    eigenvector, shifted a little off the predicted eigenvalue."""
+    sigma = guess + 1e-7 * max(abs(guess), scale)
     try:
         return nearest_eig(fam.pencil(kx), sigma, x0)
     except ArithmeticError:
         lam, Z = sparse_eigs(fam.pencil(kx), 4, sigma, tol=1e-12)
-        i = int(np.argmax(lam.real))
+        i = int(np.argmin(np.abs(lam - guess)))
         return lam[i], Z[:, i]
 
 
 def track(state, kx_values, N: int, method: str = "ultraspherical", dense_every: int = 32):
-    """Leading eigenvalue along increasing k_x > 0 by continuation (unchecked
-    numbers: ``streamwise_dominant`` checks the one it reports).  A dense solve
-    every ``dense_every`` points (and at the first) catches another branch
-    overtaking the one followed."""
-    fam = family(method, state, N, streamwise=True)
+    """Leading eigenvalue along increasing k_x > 0 by continuation.
+
+    Returns (ω, resolved): the eigenvalue followed at each k_x and whether a
+    grid of N_check = N + max(8, N/2) reproduces it to 1e-8 (the resolution
+    check, done on the followed mode at both resolutions).  A dense solve at
+    both resolutions every ``dense_every`` points (and wherever the followed
+    mode was lost) re-selects the least stable *resolved* mode, so no other
+    branch overtakes unseen for long and no unresolved eigenvalue is followed."""
+    N2 = N + max(8, N // 2)
+    fams = (family(method, state, N, streamwise=True), family(method, state, N2, streamwise=True))
     kx_values = np.asarray(kx_values, dtype=float)
-    out = np.empty(kx_values.size, dtype=complex)
+    out = np.full(kx_values.size, np.nan + 0j)
+    ok = np.zeros(kx_values.size, dtype=bool)
     scale = rate_scale(state)
-    prev, x = None, None
+    cur = None                     # (ω, vector at N, vector at N2)
     for i, kx in enumerate(kx_values):
-        if prev is None or i % dense_every == 0:
-            prev, x = _leading(fam, kx, 1e-3 * scale if prev is None else prev)
-        else:
-            # secant predictor in k_x for the shift
-            guess = prev if i < 2 else prev + (prev - out[i - 2]) * (kx - kx_values[i - 1]) / (
-                kx_values[i - 1] - kx_values[i - 2])
-            prev, x = _follow(fam, kx, guess, x, scale)
-        out[i] = prev
-    return out
+        if cur is None or i % dense_every == 0:
+            cur = _leading_resolved(fams, kx, 1e-3 * scale if cur is None else cur[0], scale)
+            if cur is not None:
+                out[i], ok[i] = cur[0], True
+            continue
+        prev = cur[0]
+        guess = prev if i < 2 or not ok[i - 2] else prev + (prev - out[i - 2]) * (kx - kx_values[i - 1]) / (
+            kx_values[i - 1] - kx_values[i - 2])
+        w, x = _follow(fams[0], kx, guess, cur[1], scale)
+        w2, x2 = _follow(fams[1], kx, w, cur[2], scale)
+        if _drift(w, w2, scale) <= RESOLVED:
+            cur = (w, x, x2)
+            out[i], ok[i] = w, True
+        else:                      # lost: re-select at the next point
+            out[i], cur = w, None
+    return out, ok
 
 
 def _check_kx_max(kx_max):
@@ -153,8 +181,11 @@ def streamwise_dominant(state, kx_max=None, N: int | None = None, method: str = 
     state : USF
     kx_max : float, optional
         Largest streamwise wavenumber (in units of 1/h, the channel width).
-        Default: H/2, a wavelength of 4π particle diameters (the continuum
-        description is not meant to go further).
+        Default: min(H/2, 10): no shorter wavelength than 4π particle
+        diameters (the continuum description is not meant to go further), and
+        at most 10 (wavelengths down to 0.6 h), past which every state we
+        scanned is strongly damped (docs/streamwise.md); the grid needed grows
+        like kx_max^{1/3} H^{2/3}.
     N : int, optional
         Chebyshev degree (default ``default_N``); a value below what the
         critical layer at kx_max needs is an error naming the minimum.
@@ -167,7 +198,7 @@ def streamwise_dominant(state, kx_max=None, N: int | None = None, method: str = 
     if not isinstance(state, USF) or not state.scalar:
         raise ValueError(f"state must be a single USF, got {state!r}")
     H = float(state.H)
-    kx_max = _check_kx_max(H / 2 if kx_max is None else kx_max)
+    kx_max = _check_kx_max(min(H / 2, 10.0) if kx_max is None else kx_max)
     n_kx = positive_int("n_kx", n_kx, minimum=4)
     kx_min = kx_max * 1e-4 if kx_min is None else float(real_array("kx_min", kx_min))
     if not 0 < kx_min < kx_max:
@@ -180,14 +211,20 @@ def streamwise_dominant(state, kx_max=None, N: int | None = None, method: str = 
         raise ValueError(f"N={N} is too small for kx_max={kx_max:g} at H={H:g}: the critical layer "
                          f"(ν/k_x)^(1/3) needs N >= {need}")
     grid = np.geomspace(kx_min, kx_max, n_kx)
-    omega_grid = track(state, grid, N, method, dense_every)
-    i = int(np.argmax(omega_grid.real))
+    omega_grid, resolved = track(state, grid, N, method, dense_every)
     notes = []
+    if not np.any(resolved):
+        raise ValueError(f"no resolved mode on the k_x grid at N={N} for {state!r}; increase N")
+    if not np.all(resolved):
+        notes.append(f"{np.count_nonzero(~resolved)} of {n_kx} k_x points had no resolved leading mode at N={N} "
+                     "(left out of the supremum)")
+    i = int(np.nanargmax(np.where(resolved, omega_grid.real, -np.inf)))
     kx_star, w_star = float(grid[i]), complex(omega_grid[i])
-    if 0 < i < n_kx - 1:           # Brent on the bracketing grid interval
+    if 0 < i < n_kx - 1 and resolved[i - 1] and resolved[i + 1]:     # Brent on the bracketing interval
         fam = family(method, state, N, streamwise=True)
         scale = rate_scale(state)
-        x_star = _leading(fam, kx_star, w_star)[1]
+        lam, Z = dense_eigs(fam.pencil(kx_star), w_star)
+        x_star = Z[:, int(np.argmin(np.abs(lam - w_star)))]
         res = minimize_scalar(lambda k: -_follow(fam, k, w_star, x_star, scale)[0].real,
                               bracket=(grid[i - 1], grid[i], grid[i + 1]), tol=1e-10)
         if -res.fun >= w_star.real:
@@ -219,14 +256,17 @@ def streamwise_dominant(state, kx_max=None, N: int | None = None, method: str = 
         notes.append("the supremum over k_x > 0 is the neutral long-wave density mode (Re ω → 0⁻ as k_x → 0⁺)")
     phase = np.nan if kx_star == 0 else -w_star.imag / kx_star
     stationary = kx_star == 0 or abs(w_star.imag) <= 1e-9 * max(abs(w_star), 1e-12)
-    return StreamwiseDominant(w_star, kx_star, phase, stationary, kind, spec, band, grid, omega_grid, N, method,
+    return StreamwiseDominant(w_star, kx_star, phase, stationary, kind, spec, band, grid, omega_grid, resolved,
+                              N, method,
                               long_wave_limit=bool(long_wave and not banding_wins), essential=essential, notes=notes)
 
 
 def _checked(state, kx, N, method, target=None):
+    """The reported mode solved with every check (the cross-check judges the
+    leading mode, the one reported)."""
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", CrossCheckWarning)
-        return solve(state, N, method, k=8 if target is not None else None, target=target, kx=kx)
+        return solve(state, N, method, k=8 if target is not None else None, target=target, kx=kx, n_check=1)
 
 
 def classify(state, **kw) -> str:

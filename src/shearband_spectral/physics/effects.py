@@ -1,10 +1,12 @@
 """Effect switches: which physical terms of the perturbation equations
 (eq. Loperator) are assembled.
 
-A switched-off term is removed from every operator (analytic L1, Chebyshev
-collocation, Dedalus) because all of them are built from the same named terms
-(``shearband_spectral.operators.terms``).  The switches act on the
-perturbation equations only: the base state stays the USF of eq. baseState.
+A switched-off term is removed from every operator (analytic L1, the
+wall-bounded discretizations, Dedalus, the boundary determinant) and from the
+nonlinear right-hand side, because all of them are generated from the one
+statement of the equations (``shearband_spectral.equations.statement``).  A
+switched-off term keeps its value at the reference USF (zero for all but the
+viscous heating), so the USF of eq. baseState stays the base state.
 """
 from __future__ import annotations
 

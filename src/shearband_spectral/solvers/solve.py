@@ -292,12 +292,17 @@ def _labels(ctx, modes, lam, Z) -> dict:
             "relative_difference": rel, "purity": share, "parity": par}
 
 
+DENSE_REFERENCE = 1200     # largest pencil the second discretization solves densely
+
+
 def _method_reference(ctx):
-    """The second discretization's resolved eigenvalues at the same N."""
+    """The second discretization's resolved eigenvalues at the same N: the
+    whole spectrum where affordable, else a window three times as wide as the
+    checked one around the same shift."""
     other = SECOND_METHOD[ctx["method"]]
-    _, lam, _, _, _ = _resolved(other, ctx["state"], ctx["N"], ctx["N2"], None if ctx["k"] is None else ctx["k"] + 8,
-                                ctx["sigma"], ctx["kx"], max(ctx["drift_tol"], roundoff_floor(other, ctx["N2"])),
-                                ctx["drift_floor"])
+    k = None if ctx["k"] is None or 4 * ctx["N"] <= DENSE_REFERENCE else 3 * ctx["k"] + 8
+    _, lam, _, _, _ = _resolved(other, ctx["state"], ctx["N"], ctx["N2"], k, ctx["sigma"], ctx["kx"],
+                                max(ctx["drift_tol"], roundoff_floor(other, ctx["N2"])), ctx["drift_floor"])
     return lam, f"method: {other} at N={ctx['N']}"
 
 
