@@ -128,7 +128,9 @@ def _check(r) -> str:
     if r.get("method") == "analytic":
         return "exact (analytic L1)"
     if r.get("crosscheck") is not None:
-        return f"crosscheck vs L1 {r['crosscheck']:.1e}, ok"
+        ref = r.get("crosscheck_reference") or "L1"
+        ref = "L1" if ref.startswith("exact") else ref.replace("method: ", "")
+        return f"crosscheck vs {ref} {r['crosscheck']:.1e}, ok"
     return "ok"
 
 
@@ -185,6 +187,16 @@ def _summary(res) -> str:
             wall = f"wall-bounded re-check {chk:.1e}" if isinstance(chk, float) and chk == chk else "no wall re-check"
             lines.append(f"  figure    {r[0]['name']}: {wall}; " + (f"FAILED: {r[0]['problem']}" if r[0].get("problem")
                                                                       else "ok"))
+        elif t == "streamwise_dominant":
+            for x in r[:5]:
+                w = x["omega"]
+                lines.append(f"  streamwise phi={x['phi']:g} e={x['e']:g} H={x['H']:g}: first instability "
+                             f"{x['kind']} at kx={x['kx']:.4g}, omega = {w['re']:.6g}{w['im']:+.3g}i "
+                             f"(banding {x['banding']['re']:.6g}; {x['method']}, N={x['N']}): "
+                             + (f"FAILED: {x['problem']}" if x.get("problem") else "ok"))
+        elif t == "streamwise_map":
+            lines.append(f"  streamwise map {r['axes'][0]} x {r['axes'][1]} ({r['type']}): "
+                         + (f"FAILED: {r['problem']}" if r.get("problem") else "every point checked"))
         elif t in ("friction", "convergence"):
             lines.append(f"  {t:9s} {len(r)} {'curves' if t == 'friction' else 'solves'}"
                          + ("; exact (analytic)" if t == "friction" else

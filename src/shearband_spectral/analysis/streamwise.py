@@ -33,17 +33,19 @@ from scipy.optimize import minimize_scalar
 from .._validation import positive_int, real_array
 from ..operators.supremum import accumulation_point
 from ..physics.base_state import USF
-from ..solvers.eig import dense_eigs, nearest_eig, sparse_eigs
+from ..solvers.eig import dense_eigs, dense_eigvals, nearest_eig, sparse_eigs
 from ..solvers.solve import CrossCheckWarning, critical_layer_N, family, minimum_N, rate_scale, solve
 from .dominant import dominant
 
 KINDS = ("banding", "stationary", "travelling", "stable")
+MAX_N = 512            # the finest grid a k_x sweep refines to on its own
 
 
 def default_N(state, kx_max: float, beta: int | None) -> int:
     """Resolution for a k_x sweep up to kx_max: the banding mode's β and the
-    critical layer at kx_max, with margin; even."""
-    n = max(minimum_N(beta or 1), 2 * critical_layer_N(state, kx_max), 48)
+    critical layer at kx_max, with a 30 % margin; even.  Points the sweep
+    cannot resolve at this N are reported (``resolved``), not used."""
+    n = max(minimum_N(beta or 1), int(np.ceil(1.3 * critical_layer_N(state, kx_max))), 48)
     return int(n + n % 2)
 
 
@@ -104,17 +106,34 @@ def _drift(a, b, scale):
     return abs(a - b) / max(abs(a), 1e-3 * scale)
 
 
-def _leading_resolved(fams, kx, sigma, scale):
-    """The least stable eigenvalue at k_x that the finer grid reproduces
-    (dense solves at N and N_check); None when none is resolved."""
-    lam, Z = dense_eigs(fams[0].pencil(kx), sigma)
-    mu, Z2 = dense_eigs(fams[1].pencil(kx), sigma)
+def _resolved_modes(fams, kx, sigma, scale, essential, m, vectors=True):
+    """The m least stable eigenpairs at k_x that the finer grid reproduces —
+    a dense solve at N, each candidate checked at N_check by inverse iteration
+    from it — and whether the set is *clean*: no unresolved eigenvalue lies
+    above its leader (other than the continuous spectrum on Re ω = ω_∞, which
+    no grid resolves)."""
+    coarse = fams[0].pencil(kx)
+    lam = dense_eigvals(coarse, sigma)
     order = np.argsort(-lam.real)
-    for i in order[: max(12, lam.size // 4)]:
-        j = int(np.argmin(np.abs(mu - lam[i])))
-        if _drift(lam[i], mu[j], scale) <= RESOLVED:
-            return lam[i], Z[:, i], Z2[:, j]
-    return None
+    fine = fams[1].pencil(kx)
+    picked, clean = [], True
+    line = 0.1 * max(abs(essential), 1e-3 * scale)
+    for i in order[: max(4 * m, 16)]:
+        if abs(lam[i].real - essential) <= line:
+            continue                       # the continuous spectrum: never a resolved mode
+        shift = lam[i] + 1e-9 * max(abs(lam[i]), scale)
+        try:
+            w, x = nearest_eig(coarse, shift) if vectors else (lam[i], None)
+            w2, x2 = nearest_eig(fine, shift)
+        except ArithmeticError:
+            w, w2 = lam[i], np.inf
+        if _drift(w, w2, scale) <= RESOLVED:
+            picked.append((w, x, x2))
+            if len(picked) == m:
+                break
+        elif not picked:
+            clean = False                  # an unresolved eigenvalue above the leader
+    return picked, clean
 
 
 def _follow(fam, kx, guess, x0, scale):
@@ -129,38 +148,50 @@ def _follow(fam, kx, guess, x0, scale):
         return lam[i], Z[:, i]
 
 
-def track(state, kx_values, N: int, method: str = "ultraspherical", dense_every: int = 32):
+def track(state, kx_values, N: int, method: str = "ultraspherical", dense_every: int = 1, follow: int = 3):
     """Leading eigenvalue along increasing k_x > 0 by continuation.
 
-    Returns (ω, resolved): the eigenvalue followed at each k_x and whether a
-    grid of N_check = N + max(8, N/2) reproduces it to 1e-8 (the resolution
-    check, done on the followed mode at both resolutions).  A dense solve at
-    both resolutions every ``dense_every`` points (and wherever the followed
-    mode was lost) re-selects the least stable *resolved* mode, so no other
-    branch overtakes unseen for long and no unresolved eigenvalue is followed."""
+    Every ``dense_every`` points (default: every point) a dense solve at N
+    selects the ``follow`` least stable modes that N_check = N + max(8, N/2)
+    reproduces; in between they are followed by inverse iteration from their
+    previous eigenvectors at both resolutions.  Following alone is fast but can
+    miss a branch that rises from deeper in the spectrum between dense points
+    (seen: a travelling wave at (0.8, 0.6, 160) emerging near k_x ≈ 1), which
+    is why the default looks at the whole spectrum at every k_x.  Returns (ω, resolved): the least stable followed mode
+    at each k_x and whether it passed the check (at the dense points also that
+    no unresolved eigenvalue lies above it)."""
     N2 = N + max(8, N // 2)
     fams = (family(method, state, N, streamwise=True), family(method, state, N2, streamwise=True))
     kx_values = np.asarray(kx_values, dtype=float)
     out = np.full(kx_values.size, np.nan + 0j)
     ok = np.zeros(kx_values.size, dtype=bool)
     scale = rate_scale(state)
-    cur = None                     # (ω, vector at N, vector at N2)
+    essential = accumulation_point(state)
+    modes, last = [], {}          # followed (ω, vector at N, vector at N2); previous ω per branch
     for i, kx in enumerate(kx_values):
-        if cur is None or i % dense_every == 0:
-            cur = _leading_resolved(fams, kx, 1e-3 * scale if cur is None else cur[0], scale)
-            if cur is not None:
-                out[i], ok[i] = cur[0], True
+        if not modes or i % dense_every == 0:
+            # a real shift keeps the dense solve in real arithmetic (real form of the USF operator)
+            sigma = 1e-3 * scale if not modes else max(m[0].real for m in modes)
+            modes, clean = _resolved_modes(fams, kx, sigma, scale, essential, follow, vectors=dense_every > 1)
+            last = {}
+            if modes:
+                out[i], ok[i] = modes[0][0], clean
             continue
-        prev = cur[0]
-        guess = prev if i < 2 or not ok[i - 2] else prev + (prev - out[i - 2]) * (kx - kx_values[i - 1]) / (
-            kx_values[i - 1] - kx_values[i - 2])
-        w, x = _follow(fams[0], kx, guess, cur[1], scale)
-        w2, x2 = _follow(fams[1], kx, w, cur[2], scale)
-        if _drift(w, w2, scale) <= RESOLVED:
-            cur = (w, x, x2)
-            out[i], ok[i] = w, True
-        else:                      # lost: re-select at the next point
-            out[i], cur = w, None
+        kept = []
+        for b, (w0, x, x2) in enumerate(modes):
+            guess = w0 if b not in last else w0 + (w0 - last[b]) * (kx - kx_values[i - 1]) / (
+                kx_values[i - 1] - kx_values[i - 2])
+            w, xn = _follow(fams[0], kx, guess, x, scale)
+            w2, x2n = _follow(fams[1], kx, w, x2, scale)
+            if _drift(w, w2, scale) <= RESOLVED:
+                kept.append(((w, xn, x2n), w0))
+        if not kept:                 # every branch lost: re-select at the next point
+            modes = []
+            continue
+        kept.sort(key=lambda t: -t[0][0].real)
+        modes = [k[0] for k in kept]
+        last = {b: k[1] for b, k in enumerate(kept)}
+        out[i], ok[i] = modes[0][0], True
     return out, ok
 
 
@@ -172,7 +203,7 @@ def _check_kx_max(kx_max):
 
 
 def streamwise_dominant(state, kx_max=None, N: int | None = None, method: str = "ultraspherical", *,
-                        n_kx: int = 64, kx_min: float | None = None, dense_every: int = 32,
+                        n_kx: int = 64, kx_min: float | None = None, dense_every: int = 1,
                         check: bool = True) -> StreamwiseDominant:
     """sup over k_x ∈ [0, kx_max] of the leading growth rate of a USF.
 
@@ -211,8 +242,13 @@ def streamwise_dominant(state, kx_max=None, N: int | None = None, method: str = 
         raise ValueError(f"N={N} is too small for kx_max={kx_max:g} at H={H:g}: the critical layer "
                          f"(ν/k_x)^(1/3) needs N >= {need}")
     grid = np.geomspace(kx_min, kx_max, n_kx)
-    omega_grid, resolved = track(state, grid, N, method, dense_every)
     notes = []
+    for attempt in range(4):
+        omega_grid, resolved = track(state, grid, N, method, dense_every)
+        if np.all(resolved) or N >= MAX_N:
+            break
+        notes.append(f"N={N} left {np.count_nonzero(~resolved)} of {n_kx} k_x points unresolved; refined")
+        N = min(MAX_N, int(1.5 * N) + (int(1.5 * N) % 2))
     if not np.any(resolved):
         raise ValueError(f"no resolved mode on the k_x grid at N={N} for {state!r}; increase N")
     if not np.all(resolved):

@@ -49,6 +49,10 @@ class Pencil:
     field_scale: dict = field(default_factory=lambda: {f: 1.0 for f in FIELDS})
     kx: float = 0.0
     _coefficients: Callable | None = field(default=None, repr=False)
+    # z = phase · x makes A and B real (centro-symmetry), or None
+    phase: np.ndarray | None = field(default=None, repr=False)
+    # (A', B', c) already equilibrated by the family, or None (solvers.eig does it)
+    equilibrated: tuple | None = field(default=None, repr=False)
 
     @property
     def size(self) -> int:
@@ -104,6 +108,7 @@ class PencilFamily:
     streamwise: bool = False
     field_scale: dict = field(default_factory=lambda: {f: 1.0 for f in FIELDS})
     _coefficients: Callable | None = field(default=None, repr=False)
+    phase: np.ndarray | None = field(default=None, repr=False)
 
     def operator(self, kx: float):
         kx = check_kx(kx)
@@ -119,5 +124,40 @@ class PencilFamily:
 
     def pencil(self, kx: float = 0.0) -> Pencil:
         kx = check_kx(kx)
+        phase = self.phase if kx != 0 else None
         return Pencil(self.method, self.N, self.operator(kx), self.B, self.sizes, self._evaluate,
-                      field_scale=self.field_scale, kx=kx, _coefficients=self._coefficients)
+                      field_scale=self.field_scale, kx=kx, _coefficients=self._coefficients,
+                      phase=phase, equilibrated=self._equilibrated_at(kx, phase))
+
+    def _equilibrated_at(self, kx, phase):
+        """(A'(k_x), B', c) from parts equilibrated once: unknowns scaled by
+        their field's size, rows by their largest entry over every part (any
+        row scaling leaves the eigenvalues alone), in the real form when
+        ``phase`` is given — so a k_x sweep only adds sparse matrices."""
+        if not sp.issparse(self.B):
+            return None
+        key = phase is not None
+        cache = self.__dict__.setdefault("_eq_cache", {})
+        if key not in cache:
+            scale = np.concatenate([np.full(self.sizes[f], float(self.field_scale[f])) for f in FIELDS])
+            C = sp.diags(scale)
+            if phase is None:
+                parts = {b: sp.csr_matrix(Ab) @ C for b, Ab in self.parts.items()}
+                B = sp.csr_matrix(self.B) @ C
+                c = scale.astype(float)
+            else:
+                Dm, Dp = sp.diags(1.0 / phase), sp.diags(phase)
+                parts = {b: sp.csr_matrix(((1j ** b) * (Dm @ Ab @ Dp)).real) @ C for b, Ab in self.parts.items()}
+                B = sp.csr_matrix((Dm @ self.B @ Dp).real) @ C
+                c = scale * phase
+            big = abs(B).max(axis=1).toarray().ravel()
+            for Ab in parts.values():
+                big = np.maximum(big, abs(Ab).max(axis=1).toarray().ravel())
+            R = sp.diags(1.0 / np.where(big > 0, big, 1.0))
+            cache[key] = ({b: (R @ Ab).tocsr() for b, Ab in parts.items()}, (R @ B).tocsr(), c)
+        parts, B, c = cache[key]
+        A = None
+        for b, Ab in parts.items():
+            term = Ab if b == 0 else ((kx ** b) if phase is not None else (1j * kx) ** b) * Ab
+            A = term if A is None else A + term
+        return (A if A is not None else sp.csr_matrix(B.shape)), B, c

@@ -123,7 +123,8 @@ def ultraspherical_family(state, N: int, streamwise: bool) -> PencilFamily:
         return {f: np.asarray(lift[f] @ parts_[f]) for f in FIELDS}
 
     return PencilFamily("ultraspherical", N, parts, B, sizes, evaluate, streamwise=streamwise,
-                        field_scale=_field_scale(state), _coefficients=coefficients)
+                        field_scale=_field_scale(state), _coefficients=coefficients,
+                        phase=_centro_phase(sizes) if streamwise and _uniform(state) else None)
 
 
 def _padded(blocks, b, rows, lift, sizes):
@@ -133,6 +134,26 @@ def _padded(blocks, b, rows, lift, sizes):
             if (b, r, c) in blocks:
                 out[i][j] = blocks[(b, r, c)][rows[r]] @ lift[c]
     return sp.bmat(out, format="csr")
+
+
+CENTRO_SIGN = {"phi": 1, "u": -1, "v": -1, "T": 1}
+
+
+def _centro_phase(sizes) -> np.ndarray:
+    """The centro-symmetry (x, y) → (−x, −y) makes the k_x ≠ 0 operator of a
+    base state with that symmetry (the USF) real: every trial function and
+    every C^(K) row here has a definite parity, (−1)^n, and with i on the
+    odd-under-the-symmetry ones (field sign · (−1)^n = −1), D⁻¹ A(k_x) D and
+    D⁻¹ B D are real — so the eigen-solves run in real arithmetic (3–4× faster)."""
+    out = []
+    for f in FIELDS:
+        n = np.arange(sizes[f])
+        out.append(np.where(CENTRO_SIGN[f] * (-1.0) ** n > 0, 1.0 + 0j, 1j))
+    return np.concatenate(out)
+
+
+def _uniform(state) -> bool:
+    return not hasattr(state, "base_symbol_values")
 
 
 def _field_scale(state) -> dict:

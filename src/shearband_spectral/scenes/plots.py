@@ -23,7 +23,8 @@ from .plot_common import FIELD, LABEL, at as _at, plt_ as _plt, re_ as _re, stat
 
 def write_outputs(ai: int, entry: dict, out: Path, formats) -> list:
     kind, res = entry["type"], entry["results"]
-    writer = WRITERS.get(kind)
+    from .streamwise import WRITERS as STREAMWISE
+    writer = WRITERS.get(kind) or STREAMWISE.get(kind)
     return [str(f) for f in (writer(out / f"{ai:02d}_{kind}", res, formats) if writer else [])]
 
 

@@ -31,7 +31,7 @@ from pathlib import Path
 import numpy as np
 
 from .. import __version__
-from . import plots
+from . import plots, streamwise
 from .executors import execute
 from .outputs import write_json
 from .schema import Scene, SceneError, load_scene
@@ -77,6 +77,10 @@ def _points(params):
     return list(itertools.product(params.values("phi"), params.values("e"), params.values("H")))
 
 
+def _points_kx(params):
+    return list(itertools.product(params.values("phi"), params.values("e"), params.values("H"), params.values("kx")))
+
+
 def _plan(scene: Scene, model: dict, out: Path):
     """Per analysis: list of (key, (task name, kwargs)); plus assembly info."""
     plan = []
@@ -86,10 +90,12 @@ def _plan(scene: Scene, model: dict, out: Path):
         kind = entry.kind
         jobs = []
         if kind == "spectrum":
-            for j, (p, e, H) in enumerate(_points(params)):
+            for j, (p, e, H, kx) in enumerate(_points_kx(params)):
                 jobs.append((f"p{j:06d}", ("spectrum_task", dict(model=model, phi=p, e=e, H=H, method=o.method,
                              N=o.N, k=o.k, target=o.target, n_report=o.n_report, crosscheck_tol=o.crosscheck_tol,
-                             recover=o.recover))))
+                             recover=o.recover, kx=kx))))
+        elif kind in ("streamwise_dominant", "streamwise_map"):
+            jobs = streamwise.plan(kind, o, params, model, _points(params))
         elif kind == "dominant":
             for j, (p, e, H) in enumerate(_points(params)):
                 jobs.append((f"p{j:06d}", ("dominant_task", dict(model=model, phi=p, e=e, H=H, method=o.method, N=o.N))))
@@ -121,9 +127,9 @@ def _plan(scene: Scene, model: dict, out: Path):
             for j, H in enumerate(params.values("H")):
                 jobs.append((f"h{j:05d}", ("onset_H_task", dict(model=model, H=H))))
         elif kind == "eigenfunctions":
-            for j, (p, e, H) in enumerate(_points(params)):
+            for j, (p, e, H, kx) in enumerate(_points_kx(params)):
                 jobs.append((f"p{j:06d}", ("eigenfunction_task", dict(model=model, phi=p, e=e, H=H, method=o.method,
-                             N=o.N, modes=o.modes, points=o.points))))
+                             N=o.N, modes=o.modes, points=o.points, kx=kx))))
         elif kind == "friction":
             for j, e in enumerate(params.values("e")):
                 jobs.append((f"e{j:05d}", ("friction_task", dict(model=model, e=e, num=o.num))))
@@ -345,6 +351,8 @@ def _assemble(kind, parts, params):
                     f"re-check at phi={c['phi']:g} e={c['e']:g} H={c['H']:g}: {c['problem']}" for c in bad)}
     if kind == "onset":
         return {"by_e": [p for p in parts if "phi_onset" in p], "by_H": [p for p in parts if "e_onset" in p]}
+    if kind in ("streamwise_dominant", "streamwise_map"):
+        return streamwise.assemble(kind, parts, params)
     return parts
 
 
@@ -361,6 +369,7 @@ def _failures(ai: int, kind: str, res) -> list:
     """The results of one analysis that failed their own check."""
     if kind == "convergence":      # measures errors on purpose, see tasks.convergence_task
         return []
-    rows = [res] if kind == "growth_rate_map" else (res["by_e"] + res["by_H"] if kind == "onset" else res)
+    rows = [res] if kind in ("growth_rate_map", "streamwise_map") else (
+        res["by_e"] + res["by_H"] if kind == "onset" else res)
     return [{"analysis": ai, "type": kind, "where": _where(r), "method": r.get("method"), "N": r.get("N"),
              "problem": r["problem"]} for r in rows if r.get("problem")]

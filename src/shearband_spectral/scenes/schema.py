@@ -58,11 +58,15 @@ def _values(v) -> list[float]:
 
 
 class Parameters(_Strict):
-    """φ, e, H: a number, a list, or {start, stop, num, spacing}."""
+    """φ, e, H and the streamwise wavenumber k_x (units of 1/h): a number, a
+    list, or {start, stop, num, spacing}.  k_x is used by the analyses that
+    take it (spectrum, eigenfunctions, streamwise_map); 0 is the paper's
+    streamwise-independent problem."""
 
     phi: ParamValue = 0.5
     e: ParamValue = 0.6
     H: ParamValue = 20.0
+    kx: ParamValue = 0.0
 
     def values(self, name: str) -> list[float]:
         return _values(getattr(self, name))
@@ -142,6 +146,23 @@ class EigenfunctionsSpec(_Analysis):
     points: Annotated[int, Field(ge=2, le=10000)] = 201
 
 
+class StreamwiseDominantSpec(_Analysis):
+    """sup over k_x ∈ [0, kx_max] of the growth rate: which perturbation grows first."""
+    kx_max: Annotated[float, Field(gt=0, allow_inf_nan=False)] | None = None
+    n_kx: Annotated[int, Field(ge=4, le=4096)] = 64
+    N: GridN | None = None
+    method: Literal["ultraspherical", "collocation"] = "ultraspherical"
+    picture: bool = True
+
+
+class StreamwiseMapSpec(_Analysis):
+    """A (k_x, ·) growth map (k_x swept) or the which-mode-wins map (two of φ, e, H swept)."""
+    kx_max: Annotated[float, Field(gt=0, allow_inf_nan=False)] | None = None
+    n_kx: Annotated[int, Field(ge=4, le=4096)] = 32
+    N: GridN | None = None
+    method: Literal["ultraspherical", "collocation"] = "ultraspherical"
+
+
 class FrictionSpec(_Analysis):
     num: Annotated[int, Field(ge=3, le=100000)] = 200
 
@@ -195,6 +216,7 @@ ANALYSES = {
     "spectrum": SpectrumSpec, "dominant": DominantSpec, "growth_rate_map": GrowthRateMapSpec,
     "neutral_curve": NeutralCurveSpec, "onset": OnsetSpec, "eigenfunctions": EigenfunctionsSpec,
     "friction": FrictionSpec, "convergence": ConvergenceSpec, "figure": FigureSpec, "simulate": SimulateSpec,
+    "streamwise_dominant": StreamwiseDominantSpec, "streamwise_map": StreamwiseMapSpec,
 }
 
 
@@ -252,7 +274,8 @@ def _range_problems(params: Parameters, where: tuple, phi_c: float) -> list:
     """Physical ranges of φ, e, H (φ's needs φ_c from the model)."""
     rules = {"phi": (lambda v: 0 < v < phi_c, f"must lie in (0, phi_c={phi_c})"),
              "e": (lambda v: 0 <= v < 1, "must lie in [0, 1); e = 1 has no uniform shear flow"),
-             "H": (lambda v: v > 0, "must be > 0, the channel width in particle diameters")}
+             "H": (lambda v: v > 0, "must be > 0, the channel width in particle diameters"),
+             "kx": (lambda v: v >= 0, "must be >= 0 (the spectrum at -kx is the conjugate of that at kx)")}
     out = []
     for name, (ok, allowed) in rules.items():
         vals = params.values(name)
@@ -269,6 +292,13 @@ def _combination_problems(entry: AnalysisEntry, params: Parameters, where: tuple
         axes = [a for a in ("phi", "e", "H") if params.is_sweep(a)]
         if len(axes) != 2:
             return [(where, f"needs exactly two swept parameters (of phi, e, H), got {axes or 'none'}")]
+    if entry.kind == "streamwise_map":
+        axes = [a for a in ("phi", "e", "H", "kx") if params.is_sweep(a)]
+        if len(axes) != 2:
+            return [(where, f"needs exactly two swept parameters (of phi, e, H, kx), got {axes or 'none'}")]
+    if entry.kind in ("growth_rate_map", "dominant", "onset", "neutral_curve", "friction", "streamwise_dominant",
+                      "simulate", "convergence") and params.is_sweep("kx"):
+        return [(where, "does not take a swept kx (k_x enters spectrum, eigenfunctions and streamwise_map)")]
     return []
 
 

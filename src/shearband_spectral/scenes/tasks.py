@@ -78,8 +78,8 @@ def _refused(exc, method, N) -> dict:
             "problem": f"the solve refused: {exc}"}
 
 
-def spectrum_task(model, phi, e, H, method, N, k, target, n_report, crosscheck_tol=1e-8, recover=True):
-    kw = {"crosscheck_tol": crosscheck_tol, **({} if recover else {"recover": False})}
+def spectrum_task(model, phi, e, H, method, N, k, target, n_report, crosscheck_tol=1e-8, recover=True, kx=0.0):
+    kw = {"crosscheck_tol": crosscheck_tol, "kx": kx, **({} if recover else {"recover": False})}
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always", CrossCheckWarning)
         try:
@@ -88,7 +88,7 @@ def spectrum_task(model, phi, e, H, method, N, k, target, n_report, crosscheck_t
             return {"phi": phi, "e": e, "H": H, "eigenvalues": [], "rejected": None, **_refused(exc, method, N)}
     out = spec.to_dict()
     out["eigenvalues"] = out["eigenvalues"][:n_report]
-    out.update(phi=phi, e=e, H=H, problem=_status(spec)["problem"], warnings=[str(w.message) for w in caught])
+    out.update(phi=phi, e=e, H=H, kx=kx, problem=_status(spec)["problem"], warnings=[str(w.message) for w in caught])
     return out
 
 
@@ -186,18 +186,18 @@ def onset_H_task(model, H):
     return {"H": H, "e_onset": e_on, **ANALYTIC}
 
 
-def eigenfunction_task(model, phi, e, H, method, N, modes, points):
+def eigenfunction_task(model, phi, e, H, method, N, modes, points, kx=0.0):
     y = np.linspace(-0.5, 0.5, points)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", CrossCheckWarning)   # recorded in the result instead
         try:
-            spec = solve(_state(model, phi, e, H), N, method=method)
+            spec = solve(_state(model, phi, e, H), N, method=method, kx=kx)
         except UnresolvedModesError as exc:
             return {"phi": phi, "e": e, "H": H, **_refused(exc, method, N), "y": y.tolist(), "modes": []}
     out = {"phi": phi, "e": e, "H": H, **_status(spec), "y": y.tolist(), "modes": []}
     for i in range(min(modes, len(spec))):
         ef = spec.eigenfunction(i)(y)
-        out["modes"].append({"omega": _c(spec.eigenvalues[i]), "beta": int(spec.beta[i]),
+        out["modes"].append({"omega": _c(spec.eigenvalues[i]), "beta": int(spec.beta[i]), "kx": kx,
                              **{f: {"re": np.real(v).tolist(), "im": np.imag(v).tolist()} for f, v in ef.items()}})
     return out
 
@@ -292,4 +292,7 @@ TASKS = {f.__name__: f for f in (simulate_task, spectrum_task, dominant_task, ma
 
 
 def run_task(name: str, kwargs: dict) -> dict:
+    if name not in TASKS:
+        from .streamwise import TASKS as STREAMWISE      # its own module: no import cycle with runner
+        return STREAMWISE[name](**kwargs)
     return TASKS[name](**kwargs)

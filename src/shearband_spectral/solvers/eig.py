@@ -31,10 +31,27 @@ def _dtype(sigma, *mats):
 
 
 def _equilibrated(pencil):
-    """(A', B', c) with A' = R A diag(c), B' = R B diag(c); z = c · z'."""
-    c = pencil.column_scale()
-    A = sp.csr_matrix(pencil.A) @ sp.diags(c)
-    B = sp.csr_matrix(pencil.B) @ sp.diags(c)
+    """(A', B', c) with A' = R A diag(c), B' = R B diag(c); z = c · z'.
+
+    A pencil with a real form (``Pencil.phase`` D, the centro-symmetric k_x ≠ 0
+    problem) is first brought to it, D⁻¹ A D and D⁻¹ B D real, and c carries D."""
+    pre = getattr(pencil, "equilibrated", None)
+    if pre is not None:
+        return pre
+    c = pencil.column_scale().astype(float)
+    A = sp.csr_matrix(pencil.A)
+    B = sp.csr_matrix(pencil.B)
+    phase = getattr(pencil, "phase", None)
+    if phase is not None:
+        A = sp.diags(1.0 / phase) @ A @ sp.diags(phase)
+        B = sp.diags(1.0 / phase) @ B @ sp.diags(phase)
+        big = max(abs(A).max(), abs(B).max())
+        if max(abs(A.imag).max(), abs(B.imag).max()) > 1e-14 * big:
+            raise AssertionError("the pencil has no real form under its phase")
+        A, B = sp.csr_matrix(A.real), sp.csr_matrix(B.real)
+        c = c * phase
+    A = A @ sp.diags(c.real if phase is None else np.abs(c))
+    B = B @ sp.diags(c.real if phase is None else np.abs(c))
     big = np.maximum(abs(A).max(axis=1).toarray().ravel(), abs(B).max(axis=1).toarray().ravel())
     R = sp.diags(1.0 / np.where(big > 0, big, 1.0))
     return (R @ A).tocsr(), (R @ B).tocsr(), c
@@ -75,6 +92,16 @@ def dense_eigs(pencil, sigma: complex = 0.0):
     nu, Z = sla.eig(W, check_finite=False)
     keep = nu != 0
     return sigma + 1.0 / nu[keep], c[:, None] * Z[:, keep]
+
+
+def dense_eigvals(pencil, sigma: complex = 0.0) -> np.ndarray:
+    """All eigenvalues (no vectors, about half the cost) via the dense
+    shift-invert operator; pair with ``nearest_eig`` for the vectors wanted."""
+    A, B, _ = _equilibrated(pencil)
+    solve = _factor(pencil, A, B, sigma)
+    W = solve(B.toarray().astype(_dtype(sigma, A, B)))
+    nu = sla.eigvals(W, check_finite=False)
+    return sigma + 1.0 / nu[nu != 0]
 
 
 def sparse_eigs(pencil, k: int, sigma: complex = 0.0, *, tol: float = 0.0, maxiter: int | None = None):

@@ -1,0 +1,206 @@
+"""Maps and neutral curves with a streamwise-wavenumber axis, and the map of
+which instability comes first.
+
+* ``growth_row`` / ``streamwise_growth_map``: the leading resolved growth rate
+  on a (k_x, H) or (k_x, φ) grid — each row one continuation in k_x
+  (``streamwise.track``), so a 100 × 100 map costs 100 sweeps;
+* ``streamwise_neutral_curve``: for each k_x the width H (or φ) where the
+  leading growth rate changes sign, bracketed on a grid and polished by Brent's
+  method on the followed eigenvalue;
+* ``winner_map``: ``streamwise_dominant`` at every point of a (φ, e, H) plane —
+  banding, stationary, travelling or stable, with the winning k_x.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+from scipy.optimize import brentq
+
+from .._validation import real_array
+from ..physics.base_state import USF
+from ..solvers.solve import critical_layer_N, minimum_N
+from .dominant import dominant
+from .streamwise import KINDS, streamwise_dominant, track
+
+AXES = ("phi", "e", "H", "kx")
+UNITS = {"phi": "1", "e": "1", "H": "particle diameters", "kx": "1/h (h: channel width)"}
+LONG = {"phi": "mean solid fraction", "e": "restitution coefficient", "H": "channel width",
+        "kx": "streamwise wavenumber"}
+
+
+def _values(name, v):
+    arr = np.atleast_1d(real_array(name, v)).astype(float)
+    if arr.ndim != 1 or arr.size == 0:
+        raise ValueError(f"{name} must be a number or a 1-D list of numbers, got {v!r}")
+    return arr
+
+
+def row_N(state, kx_max: float) -> int:
+    """Grid for a k_x row: the banding β at k_x = 0 and twice the critical
+    layer at the largest k_x; even."""
+    b = dominant(state)
+    n = max(minimum_N(b.beta or (b.beta_range[0] if b.beta_range else 1)), 2 * critical_layer_N(state, kx_max), 48)
+    return int(n + n % 2)
+
+
+def growth_row(state, kx_values, N: int | None = None, method: str = "ultraspherical"):
+    """(growth, frequency, resolved, N) of the leading mode along a k_x row;
+    k_x = 0 entries are the exact banding result (L1 over β)."""
+    kx = np.asarray(kx_values, dtype=float)
+    if np.any(kx < 0):
+        raise ValueError(f"kx values must be >= 0, got {kx[kx < 0][0]!r}")
+    N = row_N(state, float(kx.max())) if N is None else int(N)
+    w = np.full(kx.size, np.nan + 0j)
+    ok = np.zeros(kx.size, dtype=bool)
+    zero = kx == 0
+    if np.any(zero):
+        w[zero], ok[zero] = dominant(state).omega, True
+    if np.any(~zero):
+        order = np.argsort(kx[~zero])
+        idx = np.nonzero(~zero)[0][order]
+        ww, rr = track(state, kx[idx], N, method)
+        w[idx], ok[idx] = ww, rr
+    return w.real, w.imag, ok, N
+
+
+@dataclass
+class StreamwiseMap:
+    """Leading growth rate on a grid with a k_x axis (``axes`` = (row axis,
+    column axis)); NaN growth where the leading mode was not resolved."""
+
+    axes: tuple
+    coords: dict
+    fixed: dict
+    growth: np.ndarray
+    frequency: np.ndarray
+    resolved: np.ndarray
+    N: list
+    method: str
+    model: str = "full"
+
+    def to_xarray(self):
+        import xarray as xr
+        a, b = self.axes
+        dims = (a, b)
+        ds = xr.Dataset(
+            {"growth_rate": (dims, np.where(self.resolved, self.growth, np.nan),
+                             {"long_name": "leading growth rate Re ω", "units": "U_w/h"}),
+             "frequency": (dims, np.where(self.resolved, self.frequency, np.nan),
+                           {"long_name": "leading frequency Im ω", "units": "U_w/h"}),
+             "resolved": (dims, self.resolved.astype(np.int8),
+                          {"long_name": "passed the resolution check (N vs N_check)"})},
+            coords={k: (k, np.asarray(v), {"long_name": LONG[k], "units": UNITS[k]})
+                    for k, v in self.coords.items()})
+        ds.attrs.update({f"fixed_{k}": v for k, v in self.fixed.items()})
+        ds.attrs.update(method=self.method, N=" ".join(map(str, self.N)), variant=self.model)
+        return ds
+
+
+def streamwise_growth_map(kx, other: str, values, fixed: dict, model=None, effects=None, N=None,
+                          method: str = "ultraspherical") -> StreamwiseMap:
+    """Leading growth on the (k_x, ``other``) grid, ``other`` ∈ {"H", "phi", "e"};
+    ``fixed`` holds the two remaining parameters."""
+    if other not in ("phi", "e", "H"):
+        raise ValueError(f"other must be one of 'phi', 'e', 'H', got {other!r}")
+    kx = _values("kx", kx)
+    values = _values(other, values)
+    rows = []
+    for v in values:
+        p = {**fixed, other: float(v)}
+        rows.append(growth_row(USF(p["phi"], p["e"], p["H"], model, effects), kx, N, method))
+    g = np.array([r[0] for r in rows])
+    f = np.array([r[1] for r in rows])
+    ok = np.array([r[2] for r in rows])
+    return StreamwiseMap((other, "kx"), {other: values, "kx": kx}, dict(fixed), g, f, ok,
+                         [int(r[3]) for r in rows], method, (model.variant if model is not None else "full"))
+
+
+def streamwise_neutral_curve(kx, fixed: dict, H_range=(2.0, 400.0), n_H: int = 24, model=None, effects=None,
+                             method: str = "ultraspherical", N: int | None = None) -> dict:
+    """For each k_x > 0: the widths H in ``H_range`` where the leading growth
+    rate at that k_x changes sign (bracketed on a log grid of ``n_H`` widths,
+    polished by Brent's method).  Returns {"kx": [...], "H": [[roots], ...]}."""
+    kx = _values("kx", kx)
+    if np.any(kx <= 0):
+        raise ValueError("kx values must be > 0 for a streamwise neutral curve (k_x = 0: analysis.neutral)")
+    lo, hi = (float(x) for x in H_range)
+    if not 0 < lo < hi:
+        raise ValueError(f"H_range must be (lo, hi) with 0 < lo < hi, got {H_range!r}")
+    grid = np.geomspace(lo, hi, n_H)
+
+    def growth(k, H):
+        s = USF(fixed["phi"], fixed["e"], H, model, effects)
+        g, _, ok, _ = growth_row(s, [k], N or row_N(s, k), method)
+        return g[0] if ok[0] else np.nan
+
+    out = {"kx": kx.tolist(), "H": [], "fixed": dict(fixed)}
+    for k in kx:
+        g = np.array([growth(k, H) for H in grid])
+        roots = []
+        for i in range(n_H - 1):
+            if np.isfinite(g[i]) and np.isfinite(g[i + 1]) and g[i] * g[i + 1] < 0:
+                roots.append(float(brentq(lambda H: growth(k, H), grid[i], grid[i + 1], xtol=1e-10, rtol=1e-12)))
+        out["H"].append(roots)
+    return out
+
+
+@dataclass
+class WinnerMap:
+    """``streamwise_dominant`` over a plane of (φ, e, H)."""
+
+    axes: tuple
+    coords: dict
+    fixed: dict
+    kind: np.ndarray
+    growth: np.ndarray
+    frequency: np.ndarray
+    kx: np.ndarray
+    banding_growth: np.ndarray
+    checked: np.ndarray
+    notes: list = field(default_factory=list)
+
+    def to_xarray(self):
+        import xarray as xr
+        dims = self.axes
+        code = np.vectorize(lambda k: KINDS.index(k) if k in KINDS else -1)(self.kind)
+        ds = xr.Dataset(
+            {"kind": (dims, code.astype(np.int8), {"long_name": "first instability: " + ", ".join(
+                f"{i} = {k}" for i, k in enumerate(KINDS))}),
+             "growth_rate": (dims, self.growth, {"long_name": "sup over k_x of Re ω", "units": "U_w/h"}),
+             "frequency": (dims, self.frequency, {"long_name": "Im ω at the supremum", "units": "U_w/h"}),
+             "kx": (dims, self.kx, {"long_name": "k_x of the supremum", "units": UNITS["kx"]}),
+             "banding_growth_rate": (dims, self.banding_growth, {"long_name": "k_x = 0 growth rate (L1 over β)"}),
+             "crosscheck_ok": (dims, self.checked.astype(np.int8), {"long_name": "reported mode cross-checked"})},
+            coords={k: (k, np.asarray(v), {"long_name": LONG[k], "units": UNITS[k]})
+                    for k, v in self.coords.items()})
+        ds.attrs.update({f"fixed_{k}": v for k, v in self.fixed.items()})
+        return ds
+
+
+def winner_point(state, **kw) -> dict:
+    """One point of a winner map (JSON-able)."""
+    r = streamwise_dominant(state, **kw)
+    return {"kind": r.kind, "re": float(r.omega.real), "im": float(r.omega.imag), "kx": float(r.kx),
+            "banding": float(r.banding.omega.real), "N": int(r.N),
+            "crosscheck_ok": bool(r.spectrum.crosscheck_ok) if r.spectrum is not None else False,
+            "notes": list(r.notes)}
+
+
+def winner_map(axes: dict, fixed: dict, model=None, effects=None, **kw) -> WinnerMap:
+    """``axes``: two of {"phi", "e", "H"} → values; ``fixed``: the third."""
+    names = tuple(axes)
+    if len(names) != 2 or not set(names) <= {"phi", "e", "H"}:
+        raise ValueError(f"axes must name two of 'phi', 'e', 'H', got {names!r}")
+    a, b = (_values(n, axes[n]) for n in names)
+    shape = (a.size, b.size)
+    kind = np.empty(shape, dtype=object)
+    g, f, k, band = (np.full(shape, np.nan) for _ in range(4))
+    chk = np.zeros(shape, dtype=bool)
+    for i, va in enumerate(a):
+        for j, vb in enumerate(b):
+            p = {**fixed, names[0]: float(va), names[1]: float(vb)}
+            r = winner_point(USF(p["phi"], p["e"], p["H"], model, effects), **kw)
+            kind[i, j], g[i, j], f[i, j], k[i, j], band[i, j], chk[i, j] = (
+                r["kind"], r["re"], r["im"], r["kx"], r["banding"], r["crosscheck_ok"])
+    return WinnerMap(names, {names[0]: a, names[1]: b}, dict(fixed), kind, g, f, k, band, chk)
