@@ -14,7 +14,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..operators.supremum import Q_MAX, accumulation_point, dominant_over_widths, least_stable
+from ..operators.supremum import Q_MAX, accumulation_point, dominant_over_widths, ill_posed, least_stable
 from ..solvers.solve import minimum_N
 
 __all__ = ["DominantMode", "dominant", "dominant_analytic", "dominant_brute_force", "dominant_over_widths",
@@ -81,6 +81,10 @@ def dominant_analytic(state, q_max: float = Q_MAX) -> DominantMode:
     gives the flat set."""
     if not state.scalar:
         raise ValueError(f"dominant needs a single state, got shape {state.shape}")
+    if bool(ill_posed(state)):
+        raise ValueError(f"the linear problem is ill-posed at {state!r}: a diffusivity of the operator is negative "
+                         "(e.g. kappa < 0 in the kinetic variant near its no-USF boundary), so the growth rate rises "
+                         "without bound with beta and there is no dominant mode")
     w, b, lim = dominant_over_widths(state.phi, state.e, np.array([float(state.H)]), state.model,
                                      state.effects, q_max=q_max)
     if lim[0]:

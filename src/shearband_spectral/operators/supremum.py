@@ -23,6 +23,23 @@ from .reduced import dispersion_parts, eigenvalues_at_wavenumber
 Q_MAX = 50.0          # inverse particle diameters: far beyond any continuum scale
 
 
+def ill_posed(state) -> np.ndarray:
+    """True where a diffusivity of the operator is negative: an eigenvalue of
+    the matrix of ∂²/∂y² coefficients (L1's q² part) has Re < 0, so L1's
+    growth rate rises like q² without bound and no supremum over β exists
+    (seen in the kinetic variant near its no-USF boundary, κ < 0).  Arrays
+    broadcast over the state's shape."""
+    from .terms import INDEX, slot_coefficients
+    shape = np.shape(state.phi)
+    D2 = np.zeros(shape + (4, 4))
+    for (eq, field, order, diffusive), coef in slot_coefficients(state).items():
+        if order == 2:
+            D2[..., INDEX[eq], INDEX[field]] += coef
+    ev = np.linalg.eigvals(D2).real
+    big = np.max(np.abs(D2), axis=(-1, -2))
+    return np.any(ev < -1e-12 * big[..., None], axis=-1)
+
+
 def accumulation_point(state) -> float:
     """ω_∞ = −a06/a16: where the least stable eigenvalue goes as q → ∞."""
     a = dispersion_parts(state, 1)
@@ -42,9 +59,12 @@ def dominant_over_widths(phi, e, H, model=None, effects=None, n_q: int = 400, q_
     ω^l(q) is sampled once on a log grid of q covering every width; near each
     of its local maxima (and at β = 1) L1 is then solved exactly at the few
     integer β that can attain the maximum for each H.  ``at_limit`` marks the
-    widths whose supremum is the accumulation point ω_∞ (beta = 0 there)."""
+    widths whose supremum is the accumulation point ω_∞ (beta = 0 there); an
+    ill-posed state (``ill_posed``: growth unbounded in β) has ω = NaN there."""
     H = np.asarray(H, dtype=float)
     s1 = USF(phi, e, 1.0, model, effects)
+    if bool(ill_posed(s1)):          # no supremum: reported as NaN at the limit, β = 0
+        return np.full(H.size, np.nan + 0j), np.zeros(H.size, dtype=int), np.ones(H.size, dtype=bool)
     q = np.geomspace(np.pi / H.max(), q_max, n_q)
     wl = eigenvalues_at_wavenumber(s1, q)[:, 0]
     r = wl.real

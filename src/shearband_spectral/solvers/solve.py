@@ -202,12 +202,18 @@ def solve(state, N: int = 64, method: str = "ultraspherical", k: int | None = No
     if k is not None:
         k = positive_int("k", k, minimum=1)
     n_check = positive_int("n_check", n_check, minimum=1)
+    from ..operators.supremum import ill_posed
+    if _uniform(state) and bool(ill_posed(state)):
+        raise ValueError(f"the linear problem is ill-posed at {state!r}: a diffusivity of the operator is negative "
+                         "(e.g. kappa < 0 in the kinetic variant near its no-USF boundary); its growth rates rise "
+                         "without bound with resolution, so no grid has a leading mode to report")
     if kx != 0 and N < critical_layer_N(state, kx):
         raise ValueError(f"N={N} is too small for kx={kx:g} at H={float(state.H):g}: the critical layer "
                          f"(ν/k_x)^(1/3) needs N >= {critical_layer_N(state, kx)}")
     scale = rate_scale(state)
     floor = 1e-6 * scale          # |ω| below this is judged absolutely in the cross-check
-    drift_floor = 1e-3 * scale    # ... and below this in the resolution check
+    drift_floor = floor           # the same floor in the resolution check: a kept mode is resolved to
+                                  # resolution_tol on the scale it is cross-checked on
     sigma = _shift(target, scale)
     drift_tol = max(float(resolution_tol), roundoff_floor(method, N2))
     kk = None if k is None else k + max(4, k // 2)
