@@ -29,12 +29,14 @@ class DominantMode(tuple):
     ``method`` records the path that produced it."""
 
     def __new__(cls, omega, beta, at_accumulation_point=False, method="analytic", spectrum=None,
-                beta_range=None):
+                beta_range=None, verified=None):
         obj = super().__new__(cls, (omega, beta))
         obj.at_accumulation_point = bool(at_accumulation_point)
         obj.method = method
         obj.spectrum = spectrum
         obj.beta_range = beta_range
+        # analytic: exact; wall-bounded: the solve's own check (see ``dominant``)
+        obj.verified = (spectrum is None or bool(spectrum.crosscheck_ok)) if verified is None else bool(verified)
         return obj
 
     @property
@@ -53,6 +55,7 @@ class DominantMode(tuple):
 
 
 FLAT_TOL = 1e-12      # relative: growth rates closer than this are one value to round-off
+ACCUMULATION_N = 64   # grid on which a wall-bounded path confirms an accumulation-point supremum
 
 
 def flat_range(state, beta: int, omega: complex, span: int = 64):
@@ -105,6 +108,27 @@ def dominant_brute_force(state, q_max: float = Q_MAX) -> DominantMode:
     return DominantMode(complex(wl[i]), int(betas[i]), False)
 
 
+def _accumulation(state, guide, method, N) -> DominantMode:
+    """The supremum over β is ω_∞, attained by no mode (β → ∞): no grid can
+    return it as an eigenvalue.  The wall-bounded path reports ω_∞ (exact, from
+    the a_ij) with β undetermined, and confirms what a grid can: every resolved
+    mode is its exact L1 or wall member and no β ≥ 1 mode lies above ω_∞."""
+    import warnings
+    from ..solvers.solve import CrossCheckWarning, rate_scale, solve
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", CrossCheckWarning)   # the high-β modes are missing by nature
+        spec = solve(state, N, method=method, recover=False)
+    tol = spec.crosscheck_tol
+    lead = slice(0, 6)                  # as the solve's own cross-check: the six least stable modes
+    matched = bool(len(spec)) and np.all(spec.family[lead] != "unmatched") and \
+        np.all(spec.relative_difference[lead] <= tol)
+    banding = (spec.family == "L1") & (spec.beta != 0)          # ω^d ranges over β ≥ 1 (not the thermal β = 0)
+    below = not np.any(spec.eigenvalues[banding].real > guide.omega.real + 1e-9 * rate_scale(state))
+    spec.notes.append(f"the supremum over beta is the accumulation point omega_inf = {guide.omega.real:.12g} "
+                      "(beta -> infinity, not attained); the grid confirms its modes are exact and below it")
+    return DominantMode(complex(guide.omega), None, True, method, spec, verified=matched and below)
+
+
 def dominant(state, method: str = "analytic", N: int | None = None, **solve_kw) -> DominantMode:
     """(ω^d, β) of a USF.
 
@@ -117,14 +141,17 @@ def dominant(state, method: str = "analytic", N: int | None = None, **solve_kw) 
     least stable mode of a very dilute or narrow channel.
     For a wall-bounded method N defaults to ``minimum_N`` of the analytic
     dominant β; a given N below that minimum is an error that names it.
+    Where the supremum over β is the accumulation point ω_∞ (not attained),
+    every path reports ω_∞ with ``at_accumulation_point`` and β None; a
+    wall-bounded path ``verified`` it when its resolved modes are exact and
+    none lies above.
     """
     if method == "analytic":
         return dominant_analytic(state)
     from ..solvers.solve import solve
     guide = dominant_analytic(state)
     if guide.at_accumulation_point:
-        raise ValueError("the supremum over beta is the accumulation point (q -> infinity); "
-                         "no finite grid resolves it — use method='analytic'")
+        return _accumulation(state, guide, method, N or ACCUMULATION_N)
     # a flat spectrum: the least resolvable β of the flat set attains ω^d to round-off
     guide_beta = guide.beta if guide.beta is not None else guide.beta_range[0]
     need = minimum_N(guide_beta)
@@ -136,13 +163,20 @@ def dominant(state, method: str = "analytic", N: int | None = None, **solve_kw) 
     if N <= 160 and "k" not in solve_kw:
         spec = solve(state, N, method=method, **solve_kw)
     else:
-        # large grids: the k modes nearest the analytic dominant (shift-invert)
+        # large grids: the k modes nearest the analytic dominant (shift-invert;
+        # at the complex ω itself — an oscillatory dominant pair is far from its real part)
         solve_kw.setdefault("k", 6)
-        solve_kw.setdefault("target", guide.omega.real)
+        solve_kw.setdefault("target", guide.omega)
         spec = solve(state, N, method=method, **solve_kw)
     banding = np.nonzero((spec.family == "L1") & (spec.beta != 0))[0]
     if banding.size == 0:
         raise ValueError(f"no resolved mode with beta >= 1 at N={N} for {state!r}; increase N")
     i = int(banding[0])
     beta = int(spec.beta[i]) if spec.beta_determined[i] and guide.beta is not None else None
-    return DominantMode(complex(spec.eigenvalues[i]), beta, False, method, spec, beta_range=guide.beta_range)
+    w = complex(spec.eigenvalues[i])
+    # a k-mode solve only knows its window: the mode it leads with must be the
+    # exact supremum over β, or the result is not verified
+    from ..solvers.solve import rate_scale
+    same = abs(w - guide.omega) <= 1e-6 * max(abs(guide.omega), 1e-6 * rate_scale(state))
+    return DominantMode(w, beta, False, method, spec, beta_range=guide.beta_range,
+                        verified=bool(spec.crosscheck_ok and same))

@@ -386,7 +386,10 @@ class DedalusForm:
         Bc = B.astype(dtype).tocsr()
         W = spla.LinearOperator((n, n), matvec=lambda x: lu.solve(Bc @ x), dtype=dtype)
         v0 = np.cos(np.arange(n) + 1.0).astype(dtype)        # reproducible ARPACK start
-        nu, V = spla.eigs(W, k=k, which="LM", v0=v0)
+        try:
+            nu, V = spla.eigs(W, k=k, which="LM", v0=v0)
+        except spla.ArpackNoConvergence:     # a cluster of nearly equal |ν|: a larger Krylov space
+            nu, V = spla.eigs(W, k=k, which="LM", v0=v0, ncv=min(n - 1, max(4 * k + 1, 60)), maxiter=50 * n)
         ok = np.abs(nu) > 0
         return sigma + 1.0 / nu[ok], self.subproblem.pre_right @ (c[:, None] * V[:, ok])
 

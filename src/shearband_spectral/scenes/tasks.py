@@ -105,6 +105,11 @@ def dominant_task(model, phi, e, H, method, N):
            "warnings": [str(w.message) for w in caught]}
     if d.spectrum is not None:
         out.update(_status(d.spectrum), rejected=d.spectrum.rejected)
+        if d.at_accumulation_point:   # the grid cannot attain ω_∞; its check is that its modes are exact, below it
+            out.update(crosscheck_ok=d.verified, missing=0,
+                       problem="" if d.verified else "the grid's modes do not confirm the accumulation point")
+        elif not d.verified and not out.get("problem"):
+            out.update(crosscheck_ok=False, problem="the wall-bounded leading mode is not the exact supremum over beta")
     else:
         out.update(ANALYTIC)
     return out
