@@ -254,4 +254,6 @@ def test_usf_as_a_profile_gives_the_usf_spectrum(kx):
     a = sb.solve(s, 48, kx=kx, crosscheck=False)
     b = sb.solve(prof, 48, kx=kx, crosscheck=False)
     n = min(len(a), len(b), 12)
-    np.testing.assert_allclose(b.eigenvalues[:n], a.eigenvalues[:n], rtol=1e-12, atol=1e-15)
+    # each of a's leading modes is in b's spectrum (a conjugate pair's order is arbitrary)
+    d = np.min(np.abs(a.eigenvalues[:n, None] - b.eigenvalues[None, :]), axis=1)
+    assert np.all(d <= 1e-12 * np.maximum(np.abs(a.eigenvalues[:n]), 1e-3))
