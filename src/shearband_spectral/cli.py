@@ -197,6 +197,15 @@ def _summary(res) -> str:
         elif t == "streamwise_map":
             lines.append(f"  streamwise map {r['axes'][0]} x {r['axes'][1]} ({r['type']}): "
                          + (f"FAILED: {r['problem']}" if r.get("problem") else "every point checked"))
+        elif t == "transient_growth":
+            for x in r[:5]:
+                lines.append(f"  growth    phi={x['phi']:g} e={x['e']:g} H={x['H']:g} kx={x['kx']:g}: G_max = "
+                             f"{x['G_max']:.4g} at t = {x['t_max']:.4g} ({x['norm']['name']}, modes {x['modes']}, "
+                             f"N={x['N']}): " + (f"FAILED: {x['problem']}" if x.get("problem") else "converged"))
+        elif t == "pseudospectrum":
+            for x in r[:5]:
+                lines.append(f"  pseudo    phi={x['phi']:g} e={x['e']:g} H={x['H']:g} kx={x['kx']:g}: numerical "
+                             f"abscissa {x['numerical_abscissa']:.4g}, spectral abscissa {x['spectral_abscissa']:.4g}")
         elif t in ("friction", "convergence"):
             lines.append(f"  {t:9s} {len(r)} {'curves' if t == 'friction' else 'solves'}"
                          + ("; exact (analytic)" if t == "friction" else

@@ -23,8 +23,8 @@ from .plot_common import FIELD, LABEL, at as _at, plt_ as _plt, re_ as _re, stat
 
 def write_outputs(ai: int, entry: dict, out: Path, formats) -> list:
     kind, res = entry["type"], entry["results"]
-    from .streamwise import WRITERS as STREAMWISE
-    writer = WRITERS.get(kind) or STREAMWISE.get(kind)
+    from .extra import WRITERS as EXTRA_WRITERS
+    writer = WRITERS.get(kind) or EXTRA_WRITERS.get(kind)
     return [str(f) for f in (writer(out / f"{ai:02d}_{kind}", res, formats) if writer else [])]
 
 

@@ -31,7 +31,8 @@ from pathlib import Path
 import numpy as np
 
 from .. import __version__
-from . import plots, streamwise
+from . import plots
+from .extra import EXTRA
 from .executors import execute
 from .outputs import write_json
 from .schema import Scene, SceneError, load_scene
@@ -94,8 +95,8 @@ def _plan(scene: Scene, model: dict, out: Path):
                 jobs.append((f"p{j:06d}", ("spectrum_task", dict(model=model, phi=p, e=e, H=H, method=o.method,
                              N=o.N, k=o.k, target=o.target, n_report=o.n_report, crosscheck_tol=o.crosscheck_tol,
                              recover=o.recover, kx=kx))))
-        elif kind in ("streamwise_dominant", "streamwise_map"):
-            jobs = streamwise.plan(kind, o, params, model, _points(params))
+        elif kind in EXTRA:
+            jobs = EXTRA[kind].plan(kind, o, params, model, _points_kx(params))
         elif kind == "dominant":
             for j, (p, e, H) in enumerate(_points(params)):
                 jobs.append((f"p{j:06d}", ("dominant_task", dict(model=model, phi=p, e=e, H=H, method=o.method, N=o.N))))
@@ -351,8 +352,8 @@ def _assemble(kind, parts, params):
                     f"re-check at phi={c['phi']:g} e={c['e']:g} H={c['H']:g}: {c['problem']}" for c in bad)}
     if kind == "onset":
         return {"by_e": [p for p in parts if "phi_onset" in p], "by_H": [p for p in parts if "e_onset" in p]}
-    if kind in ("streamwise_dominant", "streamwise_map"):
-        return streamwise.assemble(kind, parts, params)
+    if kind in EXTRA:
+        return EXTRA[kind].assemble(kind, parts, params)
     return parts
 
 
@@ -369,7 +370,7 @@ def _failures(ai: int, kind: str, res) -> list:
     """The results of one analysis that failed their own check."""
     if kind == "convergence":      # measures errors on purpose, see tasks.convergence_task
         return []
-    rows = [res] if kind in ("growth_rate_map", "streamwise_map") else (
+    rows = [res] if isinstance(res, dict) and kind != "onset" else (
         res["by_e"] + res["by_H"] if kind == "onset" else res)
     return [{"analysis": ai, "type": kind, "where": _where(r), "method": r.get("method"), "N": r.get("N"),
              "problem": r["problem"]} for r in rows if r.get("problem")]

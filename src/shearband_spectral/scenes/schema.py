@@ -163,6 +163,26 @@ class StreamwiseMapSpec(_Analysis):
     method: Literal["ultraspherical", "collocation"] = "ultraspherical"
 
 
+class TransientGrowthSpec(_Analysis):
+    """Optimal transient growth G(t) (docs/nonmodal.md)."""
+    t: Annotated[list[Annotated[float, Field(ge=0, allow_inf_nan=False)]], Field(min_length=1)] | None = None
+    norm: Literal["energy", "kinetic"] = "energy"
+    modes: Literal["resolved", "L1", "all"] | None = None      # default: "L1" at k_x = 0, else "resolved"
+    N: GridN | None = None
+    method: Literal["ultraspherical", "collocation"] = "ultraspherical"
+
+
+class PseudospectrumSpec(_Analysis):
+    """ε-pseudospectra of the operator in the energy norm on a grid of z."""
+    re: Annotated[list[FiniteFloat], Field(min_length=2, max_length=2)] = [-0.2, 0.05]
+    im: Annotated[list[FiniteFloat], Field(min_length=2, max_length=2)] = [-0.5, 0.5]
+    n: Annotated[int, Field(ge=2, le=400)] = 60
+    norm: Literal["energy", "kinetic"] = "energy"
+    modes: Literal["resolved", "L1", "all"] | None = None
+    N: GridN | None = None
+    method: Literal["ultraspherical", "collocation"] = "ultraspherical"
+
+
 class FrictionSpec(_Analysis):
     num: Annotated[int, Field(ge=3, le=100000)] = 200
 
@@ -217,6 +237,7 @@ ANALYSES = {
     "neutral_curve": NeutralCurveSpec, "onset": OnsetSpec, "eigenfunctions": EigenfunctionsSpec,
     "friction": FrictionSpec, "convergence": ConvergenceSpec, "figure": FigureSpec, "simulate": SimulateSpec,
     "streamwise_dominant": StreamwiseDominantSpec, "streamwise_map": StreamwiseMapSpec,
+    "transient_growth": TransientGrowthSpec, "pseudospectrum": PseudospectrumSpec,
 }
 
 

@@ -18,7 +18,7 @@ from ..analysis.streamwise import KINDS, streamwise_dominant
 from ..analysis.streamwise_maps import growth_row, winner_point
 from ..solvers.solve import CrossCheckWarning
 from .outputs import save_figure, write_csv
-from .plot_common import LABEL, SYMBOL, at, plt_, status_columns
+from .plot_common import LABEL, SYMBOL, at, plt_, status_columns, symlog
 
 KX_LABEL = r"streamwise wavenumber $k_x$ (units of $1/h$)"
 
@@ -86,7 +86,7 @@ def plan(kind, o, params, model, points):
     """Jobs (key, (task name, kwargs)) of a streamwise analysis."""
     jobs = []
     if kind == "streamwise_dominant":
-        for j, (p, e, H) in enumerate(points):
+        for j, (p, e, H, *_) in enumerate(points):
             jobs.append((f"p{j:06d}", ("streamwise_task", dict(model=model, phi=p, e=e, H=H, kx_max=o.kx_max,
                          n_kx=o.n_kx, N=o.N, method=o.method, picture=o.picture))))
         return jobs
@@ -98,7 +98,7 @@ def plan(kind, o, params, model, points):
             jobs.append((f"r{j:06d}", ("streamwise_map_row_task", dict(model=model, fixed=fixed, other=other, value=v,
                          kx_values=params.values("kx"), N=o.N, method=o.method))))
     else:
-        for j, (p, e, H) in enumerate(points):
+        for j, (p, e, H, *_) in enumerate(points):
             jobs.append((f"p{j:06d}", ("streamwise_winner_task", dict(model=model, phi=p, e=e, H=H, kx_max=o.kx_max,
                          n_kx=o.n_kx, N=o.N, method=o.method))))
     return jobs
@@ -145,9 +145,7 @@ def dominant_figure(r):
                label=r"banding mode, $k_x = 0$ (exact over $\beta$)")
     ax.axhline(0, color="k", lw=0.6)
     ax.set_xscale("log")
-    vals = np.concatenate([g[ok], [r["banding"]["re"]]])
-    small = np.abs(vals[vals != 0])
-    ax.set_yscale("symlog", linthresh=max(1e-10, 0.1 * small.min()) if small.size else 1e-8, linscale=0.5)
+    symlog(ax, "y", np.concatenate([g[ok], [r["banding"]["re"]]]))
     ax.set_xlabel(KX_LABEL)
     ax.set_ylabel(r"growth rate $\omega_r$ (symmetric log)")
     first = {"banding": r"the banding mode ($k_x = 0$)", "stationary": r"a stationary $k_x > 0$ mode",

@@ -298,6 +298,6 @@ TASKS = {f.__name__: f for f in (simulate_task, spectrum_task, dominant_task, ma
 
 def run_task(name: str, kwargs: dict) -> dict:
     if name not in TASKS:
-        from .streamwise import TASKS as STREAMWISE      # its own module: no import cycle with runner
-        return STREAMWISE[name](**kwargs)
+        from .extra import TASKS as EXTRA_TASKS          # the analyses in their own modules
+        return EXTRA_TASKS[name](**kwargs)
     return TASKS[name](**kwargs)
