@@ -39,7 +39,9 @@ from .symmetry import parity as parity_of, streamwise_class
 FAMILIES = {"ultraspherical": ultraspherical_family, "collocation": collocation_family}
 DEDALUS_METHODS = ("dedalus", "dedalus-sparse")
 METHODS = tuple(FAMILIES) + DEDALUS_METHODS
-MAX_REFINE = 4096          # the largest N a solve refines to on its own
+# the largest N a solve refines to on its own: the banded sparse path scales
+# to N = 4096; the dense ones (collocation, Dedalus) cost O(N^3) and stop earlier
+MAX_REFINE = {"ultraspherical": 4096, "collocation": 768, "dedalus": 768, "dedalus-sparse": 1536}
 MATCH_TOL = 1e-6           # relative distance within which a mode *is* a reference mode
 SECOND_METHOD = {"ultraspherical": "collocation", "collocation": "ultraspherical",
                  "dedalus": "ultraspherical", "dedalus-sparse": "ultraspherical"}
@@ -241,7 +243,7 @@ def solve(state, N: int = 64, method: str = "ultraspherical", k: int | None = No
         miss = _inside_window(miss, lam, sigma)
     if miss and recover:
         need = max((minimum_N(b) for _, b in miss if b is not None and b > resolvable_beta(N)), default=0)
-        if exact and not at_acc and N < need <= MAX_REFINE:
+        if exact and not at_acc and N < need <= MAX_REFINE[method]:
             # a missing mode's β needs a finer grid: solve there (no shift at N can resolve it)
             spec = solve(state, need, method, k, target, kx=kx, resolution_tol=resolution_tol,
                          crosscheck_tol=crosscheck_tol, n_check=n_check, recover=True, crosscheck=crosscheck)
@@ -393,7 +395,8 @@ def _refusal(state, method, N, kx, miss, at_acc) -> str:
                                                           if b is not None else "") for w, b in miss[:4])
         parts.append(f"{len(miss)} less stable reference mode(s) not resolved: {desc}")
     return (f"{method} solve of {state!r} at N={N}, kx={kx:g} cannot report its leading mode: "
-            + "; ".join(parts) + f" (this grid resolves beta <= {resolvable_beta(N)})")
+            + "; ".join(parts) + f" (this grid resolves beta <= {resolvable_beta(N)}; {method} refines on its own "
+            f"up to N = {MAX_REFINE[method]})")
 
 
 def _normalisation(modes, Z) -> np.ndarray:

@@ -28,7 +28,7 @@ that the solver's absolute tolerance refers to the perturbation.
 
 Effect switches (``state.effects``) act on the nonlinear equations so that
 their linearisation about the USF is exactly eq. Loperator with the same
-terms removed (``operators.terms``):
+terms removed (both come from ``equations.statement``):
 
 ``dufour=False``
     the Dufour-like flux μ ∂φ/∂y is dropped from the heat flux (μ ≡ 0).
@@ -111,6 +111,7 @@ import numpy as np
 from ..._validation import positive_int, real_array
 from ...discretization.chebyshev import (barycentric_matrix, chebyshev_nodes, clenshaw_curtis_weights,
                                          differentiation_matrices, interior_barycentric_weights)
+from ...equations.nonlinear import right_hand_side
 from ...physics.base_state import USF
 from .closure import closure_model
 
@@ -122,6 +123,11 @@ JAC_STEP = 1e-6
 
 class _OutOfDomain(RuntimeError):
     """The state left the domain of the transport coefficients."""
+
+
+def _no_x(A):
+    """∂/∂x of an x-independent field."""
+    return np.zeros_like(A)
 
 
 class ChannelModel:
@@ -261,35 +267,21 @@ class ChannelModel:
         if np.any(badT):
             bad = bad | badT
             T = np.where(badT, self.T0, T)
-        v = self.P_dir @ c
-        uy = 1.0 + self.D_dir @ b
-        vy = self.D_dir @ c
-        Ty = self.D @ T
-        sT = np.sqrt(T)
-        ef = self.effects
-        p = f["f1"] * T
-        eta = f["f2"] * sT
-        gamma = f["f3"] * sT if ef.bulk_viscosity else 0.0
-        lam = gamma - eta                                # λ = γ − (2/d) η, d = 2
-        normal = lam + 2.0 * eta
-        kappa = f["f4"] * sT
-        D0 = f["f5"] * T * sT
+        # the balance laws themselves come from the one statement of the
+        # equations (equations.statement), evaluated on the Lobatto nodes with
+        # ∂/∂x = 0 and the outer y-derivative of each flux by D (conservative
+        # form); only the interior rows are the semi-discrete equations
+        fields = {"phi": phi, "u": self.y[:, None] + self.P_dir @ b, "v": self.P_dir @ c, "T": T}
+        r = right_hand_side(fields, _no_x, self._dy, self.model, self.e, self.H, self.effects, self.state)
         inner = self.inner
-        phi_i = phi[inner]
-        dphi = -(self.Di @ (phi * v))
-        du = -(v * uy)[inner] + self.Hm2 * (self.Di @ (eta * uy)) / phi_i
-        dv = -(v * vy)[inner] + self.Hm2 * (self.Di @ (normal * vy - p)) / phi_i
-        flux = kappa * Ty
-        if ef.dufour:
-            flux = flux + f["f4h"] * T * sT * phiy
-        heating = eta * uy**2 + normal * vy**2 if ef.viscous_heating else self.eta0
-        work = p + f["f5u"] * T if ef.dissipation_divergence else p
-        source = heating - D0 - work * vy
-        dT = -(v * Ty)[inner] + (self.Hm2 * (self.Di @ flux) + source[inner]) / phi_i
+        dphi, du, dv, dT = (r[w][inner] for w in ("phi", "u", "v", "T"))
         out = np.concatenate([dphi, du, dv, dT], axis=0)
         if np.any(bad):
             out[:, bad] = np.nan
         return out[:, 0] if vec else out
+
+    def _dy(self, A):
+        return self.D @ A
 
     def jacobian(self, X, h: float = JAC_STEP) -> np.ndarray:
         """∂rhs/∂X at X by central differences with a fixed absolute step h
