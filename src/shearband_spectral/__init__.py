@@ -19,6 +19,13 @@ from .analysis.dominant import dominant, DominantMode, accumulation_point, minim
 from .analysis.critical import critical_width, onset_width, onset_restitution, criterion_xi
 from .analysis.neutral import neutral_curve, NeutralCurve
 from .analysis.maps import growth_rate_map, GrowthRateMap
+from .solvers.solve import UnresolvedModesError
+from .equations.base_flow import ChannelProfile
+from .discretization.profile import Profile
+from .analysis.complete import complete_spectrum, wall_mode_report
+from .analysis.streamwise import streamwise_dominant, StreamwiseDominant, classify, essential_spectrum
+from .analysis.streamwise_maps import streamwise_growth_map, streamwise_neutral_curve, winner_map
+from .analysis.nonmodal import transient_growth, pseudospectrum, energy_norm, TransientGrowth, Pseudospectrum
 
 
 def run_scene(source, out=None, *, workers: int | None = None, overwrite: bool = False, quiet: bool = True,
@@ -60,5 +67,8 @@ __all__ = [
     "eigenvalues_at_wavenumber", "homogeneous_modes", "Spectrum", "solve", "mode_eigenvalues", "CrossCheckWarning",
     "onset_density", "dominant", "DominantMode", "accumulation_point", "minimum_N",
     "critical_width", "onset_width", "onset_restitution", "criterion_xi", "neutral_curve", "NeutralCurve",
-    "growth_rate_map", "GrowthRateMap", "run_scene",
+    "growth_rate_map", "GrowthRateMap", "run_scene", "UnresolvedModesError", "ChannelProfile", "Profile",
+    "complete_spectrum", "wall_mode_report", "streamwise_dominant", "StreamwiseDominant", "classify",
+    "essential_spectrum", "streamwise_growth_map", "streamwise_neutral_curve", "winner_map", "transient_growth",
+    "pseudospectrum", "energy_norm", "TransientGrowth", "Pseudospectrum",
 ]
