@@ -61,17 +61,27 @@ def essential_spectrum(state, kx: float):
 class StreamwiseDominant:
     """The least stable perturbation over k_x ∈ [0, kx_max].
 
-    omega, kx : the supremum of the growth rate and where it is attained.
-    phase_speed : −Im ω / k_x (NaN at k_x = 0).
-    stationary : Im ω = 0 (within tolerance).
-    kind : "banding" (k_x = 0 wins, ω_r > 0), "stationary" or "travelling"
+    Attributes
+    ----------
+    omega, kx
+        The supremum of the growth rate and where it is attained.
+    phase_speed
+        −Im ω / k_x (NaN at k_x = 0).
+    stationary
+        Im ω = 0 (within tolerance).
+    kind
+        "banding" (k_x = 0 wins, ω_r > 0), "stationary" or "travelling"
         (a k_x > 0 mode wins, ω_r > 0), or "stable" (ω_r ≤ 0 everywhere).
-    spectrum : the checked ``Spectrum`` at the maximizer.
-    banding : the k_x = 0 result (``dominant``).
-    kx_grid, omega_grid, resolved : the leading eigenvalue along the
-        continuation and whether each passed the resolution check.
-    long_wave_limit : True when the supremum over k_x > 0 is the neutral
-        long-wave density mode (Re ω → 0⁻ as k_x → 0⁺, not attained).
+    spectrum
+        The checked ``Spectrum`` at the maximizer.
+    banding
+        The k_x = 0 result (``dominant``).
+    kx_grid, omega_grid, resolved
+        The leading eigenvalue along the continuation and whether each
+        passed the resolution check.
+    long_wave_limit
+        True when the supremum over k_x > 0 is the neutral long-wave density
+        mode (Re ω → 0⁻ as k_x → 0⁺, not attained).
     """
 
     omega: complex
@@ -203,7 +213,7 @@ def _check_kx_max(kx_max):
 
 
 def streamwise_dominant(state, kx_max=None, N: int | None = None, method: str = "ultraspherical", *,
-                        n_kx: int = 64, kx_min: float | None = None, dense_every: int = 1,
+                        n_kx: int = 128, kx_min: float | None = None, dense_every: int = 8, follow: int = 6,
                         check: bool = True) -> StreamwiseDominant:
     """sup over k_x ∈ [0, kx_max] of the leading growth rate of a USF.
 
@@ -221,8 +231,14 @@ def streamwise_dominant(state, kx_max=None, N: int | None = None, method: str = 
         Chebyshev degree (default ``default_N``); a value below what the
         critical layer at kx_max needs is an error naming the minimum.
     method : wall-bounded discretization for k_x > 0.
-    n_kx : number of k_x grid points on (0, kx_max] (log-spaced from kx_min,
-        default kx_max·1e-4).
+    n_kx : number of k_x grid points on (0, kx_max]: half log-spaced from
+        kx_min (default kx_max·1e-4), half evenly spaced — the unstable windows
+        of k_x > 0 branches can be narrow (0.05 wide at (0.3, 0.6, 160)), and
+        every local maximum is polished by Brent's method.  A window narrower
+        than the spacing can still be missed: the supremum is over the grid.
+    dense_every, follow : the whole spectrum (dense solve, checked at N_check)
+        every ``dense_every`` points, the ``follow`` least stable modes followed
+        in between (``track``).
     check : solve the maximizer once more with the full checks (resolution,
         second discretization); the result's ``spectrum``.
     """
@@ -241,10 +257,12 @@ def streamwise_dominant(state, kx_max=None, N: int | None = None, method: str = 
     elif N < need:
         raise ValueError(f"N={N} is too small for kx_max={kx_max:g} at H={H:g}: the critical layer "
                          f"(ν/k_x)^(1/3) needs N >= {need}")
-    grid = np.geomspace(kx_min, kx_max, n_kx)
+    grid = np.unique(np.concatenate([np.geomspace(kx_min, kx_max, n_kx - n_kx // 2),
+                                     np.linspace(kx_max / (n_kx // 2), kx_max, n_kx // 2)]))
+    n_kx = grid.size
     notes = []
     for attempt in range(4):
-        omega_grid, resolved = track(state, grid, N, method, dense_every)
+        omega_grid, resolved = track(state, grid, N, method, dense_every, follow)
         if np.all(resolved) or N >= MAX_N:
             break
         notes.append(f"N={N} left {np.count_nonzero(~resolved)} of {n_kx} k_x points unresolved; refined")
@@ -254,18 +272,25 @@ def streamwise_dominant(state, kx_max=None, N: int | None = None, method: str = 
     if not np.all(resolved):
         notes.append(f"{np.count_nonzero(~resolved)} of {n_kx} k_x points had no resolved leading mode at N={N} "
                      "(left out of the supremum)")
-    i = int(np.nanargmax(np.where(resolved, omega_grid.real, -np.inf)))
+    g = np.where(resolved, omega_grid.real, -np.inf)
+    i = int(np.argmax(g))
     kx_star, w_star = float(grid[i]), complex(omega_grid[i])
-    if 0 < i < n_kx - 1 and resolved[i - 1] and resolved[i + 1]:     # Brent on the bracketing interval
-        fam = family(method, state, N, streamwise=True)
-        scale = rate_scale(state)
-        lam, Z = dense_eigs(fam.pencil(kx_star), w_star)
-        x_star = Z[:, int(np.argmin(np.abs(lam - w_star)))]
-        res = minimize_scalar(lambda k: -_follow(fam, k, w_star, x_star, scale)[0].real,
-                              bracket=(grid[i - 1], grid[i], grid[i + 1]), tol=1e-10)
-        if -res.fun >= w_star.real:
+    # polish every local maximum (the branches leading in different windows)
+    peaks = [j for j in range(1, n_kx - 1) if resolved[j - 1] and resolved[j + 1] and g[j] >= g[j - 1]
+             and g[j] >= g[j + 1]]
+    peaks = sorted(peaks, key=lambda j: -g[j])[:4]
+    fam = family(method, state, N, streamwise=True)
+    scale = rate_scale(state)
+    for j in peaks:
+        lam, Z = dense_eigs(fam.pencil(grid[j]), omega_grid[j])
+        x0 = Z[:, int(np.argmin(np.abs(lam - omega_grid[j])))]
+        w0 = complex(omega_grid[j])
+        res = minimize_scalar(lambda k: -_follow(fam, k, w0, x0, scale)[0].real,
+                              bracket=(grid[j - 1], grid[j], grid[j + 1]), tol=1e-10)
+        if grid[j - 1] <= res.x <= grid[j + 1] and -res.fun > w_star.real:
             kx_star = float(res.x)
-            w_star = _follow(fam, kx_star, w_star, x_star, scale)[0]
+            w_star = complex(_follow(fam, kx_star, w0, x0, scale)[0])
+            i = j
     # the long-wave density mode: sup approached as k_x → 0⁺
     long_wave = i == 0 and abs(omega_grid[0]) < 1e-2 * rate_scale(state) and omega_grid[0].real < 0
     essential = accumulation_point(state)

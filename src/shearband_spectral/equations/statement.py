@@ -7,7 +7,7 @@ residual and Jacobian — is generated from the term list ``TERMS`` below, so
 one physical term is one named piece and an effect switch removes exactly that
 piece everywhere.
 
-Form.  Each equation is written as the paper writes it, inertia on the left,
+Form.  Each equation is written as the paper writes it, inertia on the left::
 
     ∂φ/∂t                        = −∇·(φ U)                              (mass)
     φ (∂/∂t + U·∇) U             = H^-2 [−∇p + ∇(λ ∇·U) + ∇·{η(∇U + ∇Uᵀ)}]

@@ -19,6 +19,8 @@ D = 2  # hard disks
 class USF:
     """Uniform shear flow of hard disks between walls at y = ±1/2.
 
+    Arrays broadcast; every attribute then has the broadcast shape.
+
     Parameters
     ----------
     phi : float or array
@@ -33,12 +35,15 @@ class USF:
     effects : Effects or mapping, optional
         Which terms of the perturbation equations are assembled.
 
-    Arrays broadcast; every attribute then has the broadcast shape.
-
-    Attributes (eq. dimlessTransCoeff at the base state; eq. Loperator partials)
-    -------------------------------------------------------------------------
-    T0, p, eta, gamma, lam (= γ − (2/d)η), kappa, mu, D0, D1,
-    p_phi, p_T, eta_phi, eta_T, D0_phi, D0_T; ``f`` holds the f_i and ∂f_i/∂φ.
+    Attributes
+    ----------
+    T0, p, eta, gamma, lam, kappa, mu, D0, D1
+        The transport coefficients of eq. dimlessTransCoeff at the base state
+        (lam = γ − (2/d)η).
+    p_phi, p_T, eta_phi, eta_T, D0_phi, D0_T
+        Their partial derivatives entering eq. Loperator.
+    f
+        The f_i and ∂f_i/∂φ.
     """
 
     def __init__(self, phi, e, H, model: GDL | None = None, effects=None):

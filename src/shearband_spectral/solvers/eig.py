@@ -64,6 +64,12 @@ def _interleaving(pencil) -> np.ndarray:
     return np.asarray(order)
 
 
+def _real_if_possible(sigma):
+    """A complex shift with zero imaginary part as a float: the factorization's
+    arithmetic (real or complex) must match the operator ARPACK is given."""
+    return complex(sigma).real if complex(sigma).imag == 0 else complex(sigma)
+
+
 def _factor(pencil, A, B, sigma):
     """A solver for (A − σB) x = b.  Sparse pencils: SuperLU in the natural
     order with partial pivoting, after interleaving the fields coefficient by
@@ -71,6 +77,7 @@ def _factor(pencil, A, B, sigma):
     no fill) — measured flat at 1e-13 on the leading eigenvalue up to
     N = 4096, where the default COLAMD order with threshold pivoting loses
     three digits.  Dense pencils (collocation): LAPACK getrf."""
+    sigma = _real_if_possible(sigma)
     dtype = _dtype(sigma, A, B)
     M = A.astype(dtype) - sigma * B.astype(dtype)
     if pencil.sparse:
@@ -86,6 +93,7 @@ def dense_eigs(pencil, sigma: complex = 0.0):
     """All eigenpairs via the dense shift-invert W = (A − σB)^{-1}B (LAPACK geev).
 
     Returns (ω, Z) with Z[:, i] the eigenvector of ω[i]."""
+    sigma = _real_if_possible(sigma)
     A, B, c = _equilibrated(pencil)
     solve = _factor(pencil, A, B, sigma)
     W = solve(B.toarray().astype(_dtype(sigma, A, B)))
@@ -97,6 +105,7 @@ def dense_eigs(pencil, sigma: complex = 0.0):
 def dense_eigvals(pencil, sigma: complex = 0.0) -> np.ndarray:
     """All eigenvalues (no vectors, about half the cost) via the dense
     shift-invert operator; pair with ``nearest_eig`` for the vectors wanted."""
+    sigma = _real_if_possible(sigma)
     A, B, _ = _equilibrated(pencil)
     solve = _factor(pencil, A, B, sigma)
     W = solve(B.toarray().astype(_dtype(sigma, A, B)))
@@ -106,6 +115,7 @@ def dense_eigvals(pencil, sigma: complex = 0.0) -> np.ndarray:
 
 def sparse_eigs(pencil, k: int, sigma: complex = 0.0, *, tol: float = 0.0, maxiter: int | None = None):
     """k eigenpairs nearest σ: sparse LU of A − σB + ARPACK on W = (A − σB)^{-1} B."""
+    sigma = _real_if_possible(sigma)
     n = pencil.size
     if k >= n - 1:
         raise ValueError(f"k={k} must be smaller than the problem size minus one ({n - 1}); use the dense solve")

@@ -15,6 +15,7 @@ Every solve
 4. recovers such missing modes (shift-invert at each; a finer grid when their
    β needs one) or refuses with ``UnresolvedModesError``: a more stable mode is
    never returned as the leading one.
+
 A check that still fails is marked (``crosscheck_ok``) and warned about.
 """
 from __future__ import annotations

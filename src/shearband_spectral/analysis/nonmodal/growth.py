@@ -150,21 +150,36 @@ def energy_partition(basis, a) -> dict:
 class TransientGrowth:
     """G(t) of one state at one k_x in one norm (see ``transient_growth``).
 
-    G, G_max, t_max : the envelope and its maximum over the given times
-        (t_max refined between grid points); ``at_end``: G was largest at the
-        last time (no interior maximum: t_max is a lower bound).
-    optimal, response : callables y -> {"phi","u","v","T"}: the optimal
-        initial perturbation for t_max (unit norm) and its state at t_max
-        (norm G_max), like ``Spectrum.eigenfunction``.
-    partition : share of the norm in each field, initially and at t_max.
-    abscissa : numerical abscissa on the kept modes, = G'(0⁺).
-    condition : ‖R‖‖R⁻¹‖ of the kept modes; eigenvalue_condition: κ(λ_0),
-        the limit of G(t) e^{−Re λ_0 t} as t → ∞ when λ_0 is simple and real.
-    resolution : max over t of |G_N − G_{N_check}|/G on the same modes;
-        mode_convergence : |ΔG_max|/G_max with the selection rule applied at
-        N_check (more modes); converged : both <= tol; converged_from: the
-        time from which G(t) itself agrees with N_check to tol (the finest
-        modes act at the shortest times: G(0⁺) > 1 in the continuum).
+    Attributes
+    ----------
+    G, G_max, t_max
+        The envelope and its maximum over the given times (t_max refined
+        between grid points).
+    at_end
+        G was largest at the last time (no interior maximum: t_max is a
+        lower bound).
+    optimal, response
+        Callables y -> {"phi","u","v","T"}: the optimal initial perturbation
+        for t_max (unit norm) and its state at t_max (norm G_max), like
+        ``Spectrum.eigenfunction``.
+    partition
+        Share of the norm in each field, initially and at t_max.
+    abscissa
+        Numerical abscissa on the kept modes, = G'(0⁺).
+    condition
+        ‖R‖‖R⁻¹‖ of the kept modes.
+    eigenvalue_condition
+        κ(λ_0), the limit of G(t) e^{−Re λ_0 t} as t → ∞ when λ_0 is simple
+        and real.
+    resolution
+        Max over t of |G_N − G_{N_check}|/G on the same modes.
+    mode_convergence
+        |ΔG_max|/G_max with the selection rule applied at N_check (more modes).
+    converged
+        Both of the above <= tol.
+    converged_from
+        The time from which G(t) itself agrees with N_check to tol (the
+        finest modes act at the shortest times: G(0⁺) > 1 in the continuum).
     """
 
     state: object
