@@ -145,10 +145,12 @@ def main(argv=None):
     t0 = time.perf_counter()
     rows = winner_maps(phis, Hs, es, "full", a.workers)
     print(f"winner maps: {len(rows)} states in {time.perf_counter() - t0:.0f} s", file=sys.stderr)
+    out = {"kx_max": KX_MAX, "n_kx": N_KX, "rows": rows}
+    data = ROOT / "docs" / "streamwise_data.json"
+    data.write_text(json.dumps(out, indent=1, default=float))          # the maps first: they are the cost
     for e in es:
         plot_winner(rows, e, FIG / f"streamwise_winner_e{e:g}.png")
     dilute = [r for r in rows if r["phi"] <= 0.1]
-    out = {"kx_max": KX_MAX, "n_kx": N_KX, "rows": rows}
     essential_figure(FIG / "streamwise_essential_spectrum.png")
     out["modes"] = {
         "dilute_stationary": mode_figure(0.02, 0.6, 5.0, FIG / "streamwise_mode_dilute.png"),
@@ -156,7 +158,7 @@ def main(argv=None):
     }
     for m in out["modes"].values():
         m.pop("picture", None)
-    (ROOT / "docs" / "streamwise_data.json").write_text(json.dumps(out, indent=1, default=float))
+    data.write_text(json.dumps(out, indent=1, default=float))
     print(f"dilute states: {sum(r['kind'] == 'stationary' for r in dilute)} of {len(dilute)} stationary-first",
           file=sys.stderr)
 

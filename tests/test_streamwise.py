@@ -163,3 +163,22 @@ def test_streamwise_refuses_bad_input():
     need = critical_layer_N(s, 10.0)
     with pytest.raises(ValueError, match=f"N >= {need}"):
         streamwise_dominant(s, kx_max=10.0, N=need - 2)
+
+
+def test_streamwise_neutral_curve_root_is_neutral():
+    """The (k_x, H) neutral curve: at the polished width the leading growth
+    rate at that k_x vanishes (to the Brent tolerance)."""
+    from shearband_spectral.analysis.streamwise_maps import growth_row, streamwise_neutral_curve
+    curve = streamwise_neutral_curve([0.9], {"phi": 0.02, "e": 0.6}, H_range=(5.0, 60.0), n_H=8)
+    roots = curve["H"][0]
+    assert len(roots) == 1 and 20 < roots[0] < 40
+    g, _, ok, _ = growth_row(sb.USF(0.02, 0.6, roots[0]), [0.9])
+    assert ok[0] and abs(g[0]) < 1e-8
+
+
+def test_streamwise_growth_map_labelled():
+    from shearband_spectral.analysis.streamwise_maps import streamwise_growth_map
+    m = streamwise_growth_map([0.3, 0.9], "H", [5.0, 10.0], {"phi": 0.02, "e": 0.6})
+    ds = m.to_xarray()
+    assert ds["growth_rate"].dims == ("H", "kx") and ds["kx"].attrs["units"].startswith("1/h")
+    assert np.all(m.resolved) and np.all(m.growth > 0)       # the dilute stationary instability

@@ -285,9 +285,11 @@ def streamwise_dominant(state, kx_max=None, N: int | None = None, method: str = 
         lam, Z = dense_eigs(fam.pencil(grid[j]), omega_grid[j])
         x0 = Z[:, int(np.argmin(np.abs(lam - omega_grid[j])))]
         w0 = complex(omega_grid[j])
+        # bounded Brent: the grid values beside a peak may belong to other branches,
+        # so the followed branch need not be bracketed by them
         res = minimize_scalar(lambda k: -_follow(fam, k, w0, x0, scale)[0].real,
-                              bracket=(grid[j - 1], grid[j], grid[j + 1]), tol=1e-10)
-        if grid[j - 1] <= res.x <= grid[j + 1] and -res.fun > w_star.real:
+                              bounds=(grid[j - 1], grid[j + 1]), method="bounded", options={"xatol": 1e-10})
+        if -res.fun > w_star.real:
             kx_star = float(res.x)
             w_star = complex(_follow(fam, kx_star, w0, x0, scale)[0])
             i = j
