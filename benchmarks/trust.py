@@ -1,4 +1,4 @@
-"""Benchmark: what the trust work bought, before and after in one run.
+"""Benchmark: collocation conditioning and mode-labelling cost, before and after, in one run.
 
     python benchmarks/trust.py [--before PATH_TO_AN_OLDER_CHECKOUT/src] [--quick]
 
@@ -78,7 +78,7 @@ def main(argv=None):
     here = str(Path(__file__).resolve().parents[1] / "src")
     now = probe(here, Ns)
     before = probe(a.before, Ns) if a.before else None
-    lines = [f"# Trust benchmark\n\n`python benchmarks/trust.py` on {platform.machine()} ({os.cpu_count()} cores), "
+    lines = [f"# Collocation conditioning and labelling cost, before and after\n\n`python benchmarks/trust.py` on {platform.machine()} ({os.cpu_count()} cores), "
              f"{date.today()}" + (f"; before = {a.before_label or a.before} (nodal-value collocation, dense "
                                   "projection-table labelling), run in the same session" if a.before else "") + ".\n",
              "## Collocation: leading-eigenvalue error against L1\n",

@@ -64,3 +64,15 @@ def test_swept_kx_where_it_does_not_belong_is_an_error(tmp_path):
     path.write_text(json.dumps({"name": "bad", "parameters": {"phi": 0.5, "e": 0.6, "H": 20.0, "kx": [0.1, 0.2]},
                                 "analyses": ["dominant"]}))
     assert main(["validate", str(path)]) == 2
+
+
+def test_bands_scene(tmp_path):
+    scene = {"name": "bands", "parameters": {"phi": 0.5, "e": 0.6, "H": 20.0},
+             "analyses": ["landau", {"branch": {"parameter": "H", "window": [12.0, 14.0], "N": 24,
+                                                "max_points": 12}}]}
+    res = run_scene(scene, tmp_path / "out")
+    ell = res.analyses[0]["results"][0]
+    assert ell["kind"] == "supercritical" and ell["coefficient"] < 0
+    br = res.analyses[1]["results"][0]
+    assert br["branch_point"]["closed_form"] == pytest.approx(ell["H_c"], rel=1e-10)
+    assert len(br["profiles"]) >= 2 and (tmp_path / "out" / "01_branch.png").exists()

@@ -202,6 +202,17 @@ def _summary(res) -> str:
                 lines.append(f"  growth    phi={x['phi']:g} e={x['e']:g} H={x['H']:g} kx={x['kx']:g}: G_max = "
                              f"{x['G_max']:.4g} at t = {x['t_max']:.4g} ({x['norm']['name']}, modes {x['modes']}, "
                              f"N={x['N']}): " + (f"FAILED: {x['problem']}" if x.get("problem") else "converged"))
+        elif t == "branch":
+            for x in r[:1]:
+                lines.append(f"  branch    {x['summary']}")
+        elif t == "landau":
+            for x in r[:5]:
+                if "coefficient" in x:
+                    tri = (f"; tricritical phi0 = {x['tricritical']['phi']:.6g}" if x.get("tricritical") else "")
+                    lines.append(f"  landau    phi={x['phi']:g} e={x['e']:g}: H_c = {x['H_c']:.6g}, l = "
+                                 f"{x['coefficient']:.5g} ({x['kind']}){tri}")
+                else:
+                    lines.append(f"  landau    phi={x['phi']:g} e={x['e']:g}: {x['skipped']}")
         elif t == "pseudospectrum":
             for x in r[:5]:
                 lines.append(f"  pseudo    phi={x['phi']:g} e={x['e']:g} H={x['H']:g} kx={x['kx']:g}: numerical "

@@ -155,6 +155,12 @@ def dominant(state, method: str = "analytic", N: int | None = None, **solve_kw) 
     # a flat spectrum: the least resolvable β of the flat set attains ω^d to round-off
     guide_beta = guide.beta if guide.beta is not None else guide.beta_range[0]
     need = minimum_N(guide_beta)
+    from ..solvers.solve import MAX_REFINE
+    cap = 4 * MAX_REFINE["ultraspherical"] if method == "ultraspherical" else MAX_REFINE.get(method, 768)
+    if need > cap:
+        raise ValueError(f"the dominant mode of {state!r} has beta={guide_beta}, which needs N={need}: beyond what "
+                         f"the {method} path affords (N <= {cap}, its cost grows like N^3); use "
+                         "method='ultraspherical' (sparse, banded) or 'analytic'")
     if N is None:
         N = need
     elif N < need:

@@ -58,6 +58,16 @@ def reduced_matrix_q(state, q) -> np.ndarray:
     return _matrix(state, q, 1.0)
 
 
+def _balanced(state, L):
+    """diag(s)⁻¹ L diag(s), s = (φ0, 1, 1, T0): the same spectrum, entries of
+    comparable size.  In a dilute gas T'/φ' ~ 1e8 within one mode, the raw
+    L1 has norm ~1e16–1e19 and its leading eigenvalue came out with ~1e-6
+    relative noise at q ~ 50 (enough to pick a spurious maximum of ω^l(q))."""
+    s = np.stack(np.broadcast_arrays(state.phi, 1.0, 1.0, state.T0), axis=-1)
+    s = np.broadcast_to(s, L.shape[:-1])
+    return L * s[..., None, :] / s[..., :, None]
+
+
 def sort_by_growth(w: np.ndarray) -> np.ndarray:
     """Sort eigenvalues along the last axis by decreasing real part (ties by
     decreasing imaginary part), so the least stable comes first."""
@@ -65,15 +75,48 @@ def sort_by_growth(w: np.ndarray) -> np.ndarray:
     return np.take_along_axis(w, order, axis=-1)
 
 
+# powers of k = πβ in each a_ij of eq. ai (appendix dis_coeff)
+K_POWER = {"a30": 0, "a32": 2, "a22": 2, "a24": 4, "a12": 2, "a14": 4, "a16": 6, "a04": 4, "a06": 6}
+
+
+def _polished(state, w, q):
+    """Two Newton steps of every eigenvalue on the dispersion relation
+    eq. DISPREL, with its coefficients from the a_ij at wavenumber q.
+
+    Why: in a dilute gas the diffusive eigenvalues of L1 are ~1e10 times the
+    slow one, and ``eigvals`` returns the slow one with an absolute error
+    ~ε × the largest (1e-6 relative at q ~ 50, enough to fake a maximum of
+    ω^l(q)); Newton on p(ω) = ω⁴ + a3 ω³ + a2 ω² + a1 ω + a0, a simple root,
+    brings each back to ~ε |ω|."""
+    a = dispersion_parts(state, 1)
+    c = {n: v / np.pi ** K_POWER[n] for n, v in a.items()}          # the a_ij at k = 1
+    q2 = np.asarray(q, float) ** 2
+    a3 = c["a30"] + q2 * c["a32"]
+    a2 = q2 * c["a22"] + q2**2 * c["a24"]
+    a1 = q2 * c["a12"] + q2**2 * c["a14"] + q2**3 * c["a16"]
+    a0 = q2**2 * c["a04"] + q2**3 * c["a06"]
+    coeffs = [np.asarray(x)[..., None] for x in (a3, a2, a1, a0)]
+    for _ in range(2):
+        p = (((w + coeffs[0]) * w + coeffs[1]) * w + coeffs[2]) * w + coeffs[3]
+        dp = ((4 * w + 3 * coeffs[0]) * w + 2 * coeffs[1]) * w + coeffs[2]
+        step = np.where(dp != 0, p / np.where(dp != 0, dp, 1.0), 0.0)
+        # keep only steps that stay local (a near-double root has a tiny p')
+        w = np.where(np.abs(step) <= 1e-3 * np.maximum(np.abs(w), 1e-300), w - step, w)
+    return w
+
+
 def reduced_eigenvalues(state, beta) -> np.ndarray:
     """The 4 eigenvalues of L1 (eq. simplifiedEigVal), sorted by decreasing
     real part; shape (..., 4)."""
-    return sort_by_growth(np.linalg.eigvals(reduced_matrix(state, beta)).astype(complex))
+    w = np.linalg.eigvals(_balanced(state, reduced_matrix(state, beta))).astype(complex)
+    q = np.pi * np.asarray(_check_beta(beta), float) / state.H
+    return sort_by_growth(_polished(state, w, q))
 
 
 def eigenvalues_at_wavenumber(state, q) -> np.ndarray:
     """Eigenvalues of L1 at q = πβ/H (any q >= 0), sorted; shape (..., 4)."""
-    return sort_by_growth(np.linalg.eigvals(reduced_matrix_q(state, q)).astype(complex))
+    w = np.linalg.eigvals(_balanced(state, reduced_matrix_q(state, q))).astype(complex)
+    return sort_by_growth(_polished(state, w, q))
 
 
 def homogeneous_modes(state) -> np.ndarray:

@@ -21,6 +21,7 @@ from ..physics.base_state import USF
 from .reduced import dispersion_parts, eigenvalues_at_wavenumber
 
 Q_MAX = 50.0          # inverse particle diameters: far beyond any continuum scale
+FLAT_ACCUMULATION = 1e-6   # relative: a supremum this close to ω_∞ is ω_∞ (see dominant_over_widths)
 
 
 def ill_posed(state) -> np.ndarray:
@@ -86,9 +87,14 @@ def dominant_over_widths(phi, e, H, model=None, effects=None, n_q: int = 400, q_
     omega = w[np.arange(H.size), j]
     beta = betas[np.arange(H.size), j].astype(int)
     at_limit = np.zeros(H.size, dtype=bool)
-    if rising_tail:
-        w_inf = accumulation_point(s1)
-        lim = w_inf > omega.real
+    w_inf = accumulation_point(s1)
+    # A flat spectrum: ω^l(q) rises toward ω_∞ and agrees with it to the
+    # precision of the 4×4 eigenvalues at large q (their round-off grows like
+    # q²; ~1e-6 relative at q = 50 in dilute states), so a sampled maximum
+    # there is noise, not a mode: the supremum is ω_∞, not attained.
+    flat = np.abs(omega - w_inf) <= FLAT_ACCUMULATION * max(abs(w_inf), 1e-300)
+    lim = flat | ((w_inf > omega.real) if rising_tail else False)
+    if np.any(lim):
         omega = np.where(lim, w_inf + 0j, omega)
         beta = np.where(lim, 0, beta)
         at_limit = lim

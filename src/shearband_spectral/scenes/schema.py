@@ -183,6 +183,21 @@ class PseudospectrumSpec(_Analysis):
     method: Literal["ultraspherical", "collocation"] = "ultraspherical"
 
 
+class BranchSpec(_Analysis):
+    """The branch of steady bands from its branch point on the neutral curve (docs/bands.md)."""
+    parameter: Literal["H", "phi", "e"] = "H"
+    window: Annotated[list[FiniteFloat], Field(min_length=2, max_length=2)]
+    N: Annotated[int, Field(ge=12, le=256)] = 48
+    mode: Annotated[int, Field(ge=1, le=8)] = 1
+    sign: Literal[1, -1] = 1
+    max_points: Annotated[int, Field(ge=2, le=5000)] = 200
+
+
+class LandauSpec(_Analysis):
+    """The Landau coefficient of the stationary pitchfork at (φ0, e, H_c) (docs/bands.md)."""
+    tricritical: bool = False
+
+
 class FrictionSpec(_Analysis):
     num: Annotated[int, Field(ge=3, le=100000)] = 200
 
@@ -238,6 +253,7 @@ ANALYSES = {
     "friction": FrictionSpec, "convergence": ConvergenceSpec, "figure": FigureSpec, "simulate": SimulateSpec,
     "streamwise_dominant": StreamwiseDominantSpec, "streamwise_map": StreamwiseMapSpec,
     "transient_growth": TransientGrowthSpec, "pseudospectrum": PseudospectrumSpec,
+    "branch": BranchSpec, "landau": LandauSpec,
 }
 
 

@@ -37,8 +37,13 @@ class SmoothedPairCorrelation(PairCorrelation):
     delta: float = 0.01
 
     def _blend(self, phi):
-        """Smoothstep s(φ) (0 below φ_f − δ, 1 above φ_f + δ) and ds/dφ."""
-        x = np.clip((np.real(phi) - self.phi_f + self.delta) / (2 * self.delta), 0.0, 1.0)
+        """Smoothstep s(φ) (0 below φ_f − δ, 1 above φ_f + δ) and ds/dφ;
+        analytic in φ inside the window, so the complex-step derivative of
+        every quantity built on it is exact (clipping the real part alone
+        would drop the imaginary step)."""
+        x = (np.asarray(phi) - self.phi_f + self.delta) / (2 * self.delta)
+        xr = np.real(x)
+        x = np.where((xr > 0) & (xr < 1), x, np.clip(xr, 0.0, 1.0))
         s = x**3 * (10 - 15 * x + 6 * x**2)
         ds = 30 * x**2 * (1 - x)**2 / (2 * self.delta)
         return s, ds

@@ -2,7 +2,9 @@ name: default
 description: >
   The paper's fig. 1 state (phi = 0.5, e = 0.6, H = 20): resolution-checked spectrum and
   dominant mode cross-checked against L1, critical width and onset criteria, and the
-  (H, phi) growth-rate map at e = 0.6 with its neutral curve (fig1:contours_ep5 a).
+  (H, phi) growth-rate map at e = 0.6 with its neutral curve (fig1:contours_ep5 a); beyond the
+  paper, which perturbation grows first when streamwise-varying ones (k_x > 0) are allowed, at the
+  fig. 1 state and at a dilute narrow channel (docs/streamwise.md).
 model:
   constitutive: gdl
   variant: full
@@ -25,6 +27,10 @@ analyses:
         H: {start: 2, stop: 200, num: 120, spacing: log}
       check_points: 6
   - neutral_curve: {plane: H-phi, num: 120}
+  - streamwise_dominant:
+      parameters: {phi: [0.5, 0.02], e: 0.6, H: [20, 5]}
+      kx_max: 3.0
+      n_kx: 48
 output:
   dir: out/default
   formats: [json, csv, png]
