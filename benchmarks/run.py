@@ -21,7 +21,7 @@ race          every path timed again at its own first N reaching 1e-10,
               machine load (the goals use these).
 shift         sparse solves with the shift moved off the dominant eigenvalue;
               dense QZ against shift-invert (``shift.csv``, ``qz.csv``).
-issue3        the default (ultraspherical) path at large N: dense
+default_path  the default (ultraspherical) path at large N: dense
               at N = 32..256, k = 6 sparse at N = 512..2048, time and peak
               memory (tracemalloc and the true peak RSS of a fresh process).
 maps          the 300 x 300 analytic growth-rate map against a per-point loop,

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # One-step, idempotent setup: system packages (apt-get, as root), a virtual
 # environment at .venv in the repo root, the package (editable, with test
-# extras) and Dedalus built from source with CC=mpicc.  A second run only
+# and docs extras) and Dedalus built from source with CC=mpicc.  A second run only
 # checks and returns in a few seconds.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -37,9 +37,9 @@ VPY="$VENV/bin/python"
 stamp="$VENV/.shearband-stamp"
 want=$(sha256sum pyproject.toml | cut -d' ' -f1)
 if [ ! -f "$stamp" ] || [ "$(cat "$stamp")" != "$want" ] || ! "$VPY" -c "import shearband_spectral" 2>/dev/null; then
-    log "installing shearband-spectral (editable, test extras)"
+    log "installing shearband-spectral (editable, test and docs extras)"
     "$VPY" -m pip install -q --upgrade pip
-    "$VPY" -m pip install -q -e ".[test]"
+    "$VPY" -m pip install -q -e ".[test,docs]"
     echo "$want" > "$stamp"
 fi
 

@@ -20,8 +20,8 @@ EXPECTED = {
     "cost.csv": {"text": ["state", "path"], "numeric": ["N", "t_raw_median", "peak_traced_mb"]},
     "time_to_accuracy.csv": {"text": ["state", "path", "reached"], "numeric": ["best_err"]},
     "roundoff_floor.csv": {"text": ["state", "path"], "numeric": []},
-    "issue3.csv": {"text": ["solve", "path"],
-                   "numeric": ["N", "size", "t_raw_median", "t_checked_median", "peak_traced_mb_raw"]},
+    "default_path.csv": {"text": ["solve", "path"],
+                         "numeric": ["N", "size", "t_raw_median", "t_checked_median", "peak_traced_mb_raw"]},
     "maps.csv": {"text": ["kind", "extrapolated"], "numeric": ["n_side", "n_points", "t_median", "t_min", "t_max"]},
     "race.csv": {"text": ["state", "path", "solve"], "numeric": ["N", "t_median", "t_min", "t_max"]},
     "shift.csv": {"text": ["state", "path", "status"], "numeric": ["N", "offset_a30", "err_lead", "err_max6"]},
@@ -65,7 +65,7 @@ def test_quick_run_writes_well_formed_csvs(quick_run):
         for r in rows:
             for c in cols["numeric"]:
                 v = float(r[c])          # parses (nan allowed only where a value can be missing)
-                if name in ("convergence.csv", "issue3.csv", "maps.csv", "race.csv") and c.startswith("t_"):
+                if name in ("convergence.csv", "default_path.csv", "maps.csv", "race.csv") and c.startswith("t_"):
                     assert math.isfinite(v) and v >= 0, f"{name}: {c} = {r[c]!r}"
     conv = read(quick_run / "convergence.csv")
     assert all(r["status"] == "ok" for r in conv), [r["status"] for r in conv if r["status"] != "ok"]
@@ -80,7 +80,7 @@ def test_quick_run_writes_well_formed_csvs(quick_run):
 def test_quick_run_writes_summary_and_plots(quick_run):
     text = (quick_run / "summary.md").read_text()
     assert text.startswith("## Accuracy and cost")
-    for part in ("### Goals", "### Time to 1e-10", "### Issue-3 benchmark", "### Parameter sweeps", "cores",
+    for part in ("### Goals", "### Time to 1e-10", "### Default path at large N", "### Parameter sweeps", "cores",
                  "numpy", "scipy"):
         assert part in text, part
     for name in PNGS + [f"pareto_{s}.png" for s in ("easy", "large_channel")]:

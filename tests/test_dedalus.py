@@ -1,4 +1,4 @@
-"""The Dedalus form of eq. Loperator (issue 7): a third, independent
+"""The Dedalus form of eq. Loperator: a third, independent
 discretization that must agree with L1 and with our ultraspherical solve,
 have a clean spectrum (no ω = 0), reuse its problem across states, stay quiet
 and keep Dedalus an optional, lazily imported dependency."""

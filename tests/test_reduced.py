@@ -101,7 +101,7 @@ def test_homogeneous_block():
     assert a30 == pytest.approx(s.f.f5 * np.sqrt(s.T0) / s.phi, rel=1e-13)
 
 
-def test_stable_state_dominant_value_quoted_in_issue():
+def test_stable_state_dominant_value_reference():
     s = sb.USF(0.3, 0.6, 20)
     wmax = max(sb.reduced_eigenvalues(s, b)[0].real for b in range(1, 200))
     assert wmax == pytest.approx(-0.0046256, abs=5e-7)

@@ -9,7 +9,7 @@ rows           logging; CSV rows written and read back
 convergence    section ``convergence`` (and ``reference.csv``)
 race           section ``race``: the head-to-head at the resolving N
 shift          section ``shift``: where to put the shift; QZ against shift-invert
-default_path   section ``issue3``: the default path at large N, with the true peak RSS
+default_path   section ``default_path``: the default path at large N, with the true peak RSS
 sweeps         section ``maps``: growth-rate maps against per-point loops
 machine        the machine and software of a run
 analysis       the report's analysis of the CSVs and the goals

@@ -106,7 +106,7 @@ def analyse(out: Path) -> dict:
                 fits.append(dict(path=p, quantity=key, N_min=sel[0]["N"], N_max=sel[-1]["N"],
                                  exponent=fit_exponent([r["N"] for r in sel], [_num(r[key]) for r in sel])))
     return dict(conv=conv, states=states, paths=paths, tta=tta, floors=floors, fits=fits,
-                issue3=read_rows(out / "issue3.csv"), maps=read_rows(out / "maps.csv"),
+                default_path=read_rows(out / "default_path.csv"), maps=read_rows(out / "maps.csv"),
                 shift=read_rows(out / "shift.csv"), qz=read_rows(out / "qz.csv"),
                 race=read_rows(out / "race.csv"),
                 reference=read_rows(out / "reference.csv"))

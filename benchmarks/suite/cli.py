@@ -8,7 +8,7 @@ from pathlib import Path
 
 from .config import ALL_PATHS, DEFAULT_OUT, config
 from .convergence import section_convergence
-from .default_path import rss_probe, section_issue3
+from .default_path import rss_probe, section_default_path
 from .machine import machine
 from .race import section_race
 from .report import report
@@ -24,8 +24,8 @@ def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=DESCRIPTION)
     ap.add_argument("--quick", action="store_true", help="smoke run of a few seconds")
     ap.add_argument("--out", type=Path, default=DEFAULT_OUT, help="output directory (default benchmarks/results)")
-    ap.add_argument("--sections", default="convergence,race,shift,issue3,maps",
-                    help="comma-separated subset of convergence,race,shift,issue3,maps")
+    ap.add_argument("--sections", default="convergence,race,shift,default_path,maps",
+                    help="comma-separated subset of convergence,race,shift,default_path,maps")
     ap.add_argument("--report-only", action="store_true", help="only redo plots and summary.md from the CSVs")
     ap.add_argument("--no-dedalus", action="store_true", help="leave out the Dedalus paths")
     ap.add_argument("--rss-probe", nargs=3, metavar=("PATH", "N", "WHICH"), help=argparse.SUPPRESS)
@@ -46,7 +46,7 @@ def main(argv=None) -> int:
         mach["quick"] = bool(args.quick)
         save_rows(out, "machine.csv", [dict(key=k, value=str(v)) for k, v in mach.items()])
         sections = [s.strip() for s in args.sections.split(",") if s.strip()]
-        unknown = set(sections) - {"convergence", "race", "shift", "issue3", "maps"}
+        unknown = set(sections) - {"convergence", "race", "shift", "default_path", "maps"}
         if unknown:
             ap.error(f"unknown sections {sorted(unknown)}")
         if "convergence" in sections:
@@ -58,9 +58,9 @@ def main(argv=None) -> int:
         if "shift" in sections:
             log("shift placement; QZ against shift-invert")
             section_shift(cfg, paths, out)
-        if "issue3" in sections:
+        if "default_path" in sections:
             log("default path: time and memory up to N = 2048")
-            section_issue3(cfg, out)
+            section_default_path(cfg, out)
         if "maps" in sections:
             log("maps")
             section_maps(cfg, out)

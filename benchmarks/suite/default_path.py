@@ -1,6 +1,6 @@
-"""Section ``issue3``: the default (ultraspherical) path on the easy state --
+"""Section ``default_path``: the default (ultraspherical) path on the easy state --
 dense at N = 32..256, k = 6 sparse at N = 512..2048 -- time, traced memory and
-the true peak RSS of a fresh process per measurement (``issue3.csv``)."""
+the true peak RSS of a fresh process per measurement (``default_path.csv``)."""
 from __future__ import annotations
 
 import gc
@@ -75,7 +75,7 @@ def run_rss(path_name: str, N: int, which: str) -> dict:
         return {"baseline_mb": np.nan, "peak_mb": np.nan, "time": np.nan}
 
 
-def section_issue3(cfg: dict, out: Path) -> None:
+def section_default_path(cfg: dict, out: Path) -> None:
     state = sb.USF(*STATES["easy"])
     ref = Reference(state)
     rows = []
@@ -84,7 +84,7 @@ def section_issue3(cfg: dict, out: Path) -> None:
     with ThreadPoolExecutor(max_workers=2) as pool:
         res = list(pool.map(lambda a: run_rss(*a), cfg["rss"]))
     rss = dict(zip(map(tuple, cfg["rss"]), res))
-    for sparse, grid in ((False, cfg["issue3_dense"]), (True, cfg["issue3_sparse"])):
+    for sparse, grid in ((False, cfg["default_path_dense"]), (True, cfg["default_path_sparse"])):
         path = SolvePath("ultraspherical", sparse)
         target = sb.dominant(state).omega.real if sparse else None
         sigma = solve_sigma(state, target)
@@ -109,4 +109,4 @@ def section_issue3(cfg: dict, out: Path) -> None:
             log(f"  default path {path.name} N={N}: raw {row['t_raw_median']:.4f}s "
                 f"checked {row['t_checked_median']:.4f}s "
                 f"traced {row['peak_traced_mb_raw']:.1f}/{row['peak_traced_mb_checked']:.1f} MB")
-    save_rows(out, "issue3.csv", rows)
+    save_rows(out, "default_path.csv", rows)

@@ -85,7 +85,7 @@ in brackets is the whole process (interpreter, numpy, scipy and the package ≈ 
 
 {T['goals']}
 
-{T.get('issue3_line', '')}
+{T.get('default_path_line', '')}
 
 ### Time to 1e-10 on the leading eigenvalue
 
@@ -122,9 +122,9 @@ Fitted exponents (least squares on log–log, dense N ≥ 96, sparse N ≥ 256):
 
 {T['fits']}
 
-### Issue-3 benchmark (default path, easy state)
+### Default path at large N (easy state)
 
-{T['issue3']}
+{T['default_path']}
 
 ### Parameter sweeps (ω^d in the (φ, H) plane, e = 0.6)
 

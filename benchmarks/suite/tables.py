@@ -93,7 +93,7 @@ def tables(a: dict, m: dict | None, fig_prefix: str) -> dict:
         body.append(cells)
     T["fits"] = md_table(["path", "raw time ∝ N^p", "checked time ∝ N^p", "peak traced memory ∝ N^p"], body)
     body = []
-    for r in a["issue3"]:
+    for r in a["default_path"]:
         body.append([r["solve"], int(r["N"]), int(r["size"]), fmt_spread(r, "t_raw"), fmt_spread(r, "t_checked"),
                      f"{fmt_mb(r['peak_traced_mb_raw'])} / {fmt_mb(r['peak_traced_mb_checked'])}",
                      " / ".join(fmt_mb(_num(r[f"rss_peak_mb_{w}"]) - _num(r[f"rss_baseline_mb_{w}"]))
@@ -102,17 +102,17 @@ def tables(a: dict, m: dict | None, fig_prefix: str) -> dict:
                         if np.isfinite(_num(r['rss_peak_mb_raw'])) or np.isfinite(_num(r['rss_peak_mb_checked']))
                         else ""),
                      fmt_e(r["err_lead"])])
-    dense = [r for r in a["issue3"] if str(r["solve"]).startswith("dense")]
-    sparse = [r for r in a["issue3"] if not str(r["solve"]).startswith("dense")]
+    dense = [r for r in a["default_path"] if str(r["solve"]).startswith("dense")]
+    sparse = [r for r in a["default_path"] if not str(r["solve"]).startswith("dense")]
 
     def _line(rs):
         return ", ".join(f"{fmt_t(r['t_raw_median'])} (checked {fmt_t(r['t_checked_median'])}; peak RSS +"
                          f"{fmt_mb(_num(r['rss_peak_mb_raw']) - _num(r['rss_baseline_mb_raw']))} MB) at N = "
                          f"{int(r['N'])}" for r in rs)
-    T["issue3_line"] = (("Issue-3 benchmark (reported, no target; default path, easy state): dense solve "
+    T["default_path_line"] = (("Default path at large N (reported, no target; easy state): dense solve "
                          + _line(dense) + "; k = 6 iterative solve " + _line(sparse)
-                         + ". Details below.") if a["issue3"] else "")
-    T["issue3"] = md_table(["solve", "N", "unknowns", "raw solve", "checked solve (N and 1.5 N)",
+                         + ". Details below.") if a["default_path"] else "")
+    T["default_path"] = md_table(["solve", "N", "unknowns", "raw solve", "checked solve (N and 1.5 N)",
                             "peak traced MB raw / checked", "peak RSS increment MB raw / checked (total)",
                             "error, leading"], body)
     body = []
