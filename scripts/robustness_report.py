@@ -43,6 +43,24 @@ Where the supremum over β is the accumulation point ω_∞ (not attained by any
 states), every path reports ω_∞ itself, β undetermined, and counts as verified when its resolved modes are
 their exact L1 members and none with β ≥ 1 lies above ω_∞.
 
+## How a solve decides what to report
+
+- **Resolution.**  Every eigenvalue computed at N must be reproduced at N_check = N + max(8, N/2) to within
+  max(resolution_tol = 1e-8, the method's round-off floor at N_check), relative to max(|ω|, 1e-6 a30)
+  (`solvers.resolution.roundoff_floor`: measured floors c·ε·N^p — ultraspherical 2e3 ε, Dedalus 2e4 ε, both
+  flat in N; integration-preconditioned collocation 2e-3 ε N⁴, which stays below 1e-8 up to N ≈ 650).  A mode
+  that agrees within the method's own round-off is resolved; only a larger drift means under-resolution.
+- **Labels.**  At k_x = 0 each resolved mode is matched to one member of the exact spectrum — L1 of the β its
+  eigenfunction shows (a DCT of the eigenfunction, O(N log N)) or the wall mode of the boundary determinant;
+  where several β share the eigenvalue to round-off, β is "not determined".  Nothing is dropped for its shape.
+- **Cross-check.**  The six leading modes against their exact members (k_x = 0) or against a second
+  discretization at the same N (k_x ≠ 0, banded base states), to 1e-8.
+- **Missing modes.**  Exact members less stable than the reported leading one that the solve lacks — L1 over
+  the β the grid resolves, the wall modes, and L1's supremum over every β — are recovered by shift-invert at
+  each, or by solving on the finer grid their β needs; if that is impossible the solve raises
+  `UnresolvedModesError` instead of reporting a more stable mode as leading.  A k-mode solve's window is
+  checked the same way, and `dominant` requires its leading mode to be the exact supremum.
+
 """
 
 

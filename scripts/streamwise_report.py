@@ -23,7 +23,7 @@ import numpy as np  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
 FIG = ROOT / "docs" / "figures"
-KX_MAX, N_KX = 5.0, 96
+KX_MAX, N_KX = 3.0, 128
 
 
 def _point(args):

@@ -213,7 +213,7 @@ def _check_kx_max(kx_max):
 
 
 def streamwise_dominant(state, kx_max=None, N: int | None = None, method: str = "ultraspherical", *,
-                        n_kx: int = 128, kx_min: float | None = None, dense_every: int = 8, follow: int = 6,
+                        n_kx: int = 128, kx_min: float | None = None, dense_every: int = 1, follow: int = 6,
                         check: bool = True) -> StreamwiseDominant:
     """sup over k_x ∈ [0, kx_max] of the leading growth rate of a USF.
 
@@ -237,8 +237,11 @@ def streamwise_dominant(state, kx_max=None, N: int | None = None, method: str = 
         every local maximum is polished by Brent's method.  A window narrower
         than the spacing can still be missed: the supremum is over the grid.
     dense_every, follow : the whole spectrum (dense solve, checked at N_check)
-        every ``dense_every`` points, the ``follow`` least stable modes followed
-        in between (``track``).
+        every ``dense_every`` points (default: every point), the ``follow``
+        least stable modes followed in between (``track``).  Following alone
+        is faster but missed branches that rise from deeper in the spectrum
+        between dense points (a stationary mode growing at 0.021 at
+        (0.6, 0.6, 80), k_x = 0.84, behind one decaying at −0.14).
     check : solve the maximizer once more with the full checks (resolution,
         second discretization); the result's ``spectrum``.
     """
