@@ -89,6 +89,21 @@ def main(argv=None):
     rows.append((f"{len(kxs)} k_x, continuation only", t_fast, t_dloop, "followed mode, resolution-checked"))
     rows.append((f"{len(kxs)} k_x, whole spectrum at every k_x (default)", t_full, t_dloop,
                  "every point: dense solve + check at N_check"))
+    # (c) a (k_x, H) growth map through the scene runner (rows are jobs; --workers 2 spreads them)
+    n_map = 20 if a.quick else 100
+    scene = {"name": "bench_map", "parameters": {"phi": 0.5, "e": 0.6},
+             "analyses": [{"streamwise_map": {"parameters": {
+                 "phi": 0.5, "e": 0.6, "H": {"start": 10.0, "stop": 100.0, "num": n_map, "spacing": "log"},
+                 "kx": {"start": 0.01, "stop": 3.0, "num": n_map, "spacing": "log"}}}}]}
+    import tempfile
+    with tempfile.TemporaryDirectory() as tmp:
+        t0 = time.perf_counter()
+        res = sb.run_scene(scene, Path(tmp) / "map", workers=2)
+        t_map = time.perf_counter() - t0
+        m = res.analyses[0]["results"]
+        resolved = float(np.mean(np.asarray(m["resolved"], dtype=bool))) if "resolved" in m else float("nan")
+    map_row = (f"{n_map} × {n_map} (k_x, H) growth map, H ∈ [10, 100], k_x ∈ [0.01, 3], `--workers 2`",
+               t_map, resolved)
     lines = [f"# Streamwise benchmark\n\n`python benchmarks/streamwise.py` on {platform.machine()} "
              f"({os.cpu_count()} cores), {date.today()}; (φ, e, H) = (0.5, 0.6, 20), N = 64; medians of "
              f"{rep} repeats (the Dedalus loop once per sweep). Anchor: a Dedalus 3 EVP with the k_x terms, built and "
@@ -97,6 +112,8 @@ def main(argv=None):
              "| task | ours [s] | Dedalus loop [s] | ratio | note |", "|---|---|---|---|---|"]
     for name, t1, t2, note in rows:
         lines.append(f"| {name} | {t1:.4f} | {t2:.3f} | {t2 / t1:.1f}× | {note} |")
+    lines += ["", "| map | wall time [s] | points resolved | goal |", "|---|---|---|---|",
+              f"| {map_row[0]} | {map_row[1]:.1f} | {100 * map_row[2]:.1f} % | 100 × 100 in ≤ 60 s |"]
     OUT.parent.mkdir(parents=True, exist_ok=True)
     from shearband_spectral._io import atomic_write_text
     atomic_write_text(OUT, "\n".join(lines) + "\n")

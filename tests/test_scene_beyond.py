@@ -5,6 +5,7 @@ import json
 
 import numpy as np
 import pytest
+import shearband_spectral as sb
 
 from shearband_spectral.cli import main
 from shearband_spectral.scenes.runner import run_scene
@@ -26,6 +27,11 @@ def test_streamwise_dominant_and_map_scene(tmp_path):
         assert (tmp_path / "out" / f).exists()
     header = (tmp_path / "out" / "00_streamwise_dominant.csv").read_text().splitlines()[0]
     assert {"method", "N", "crosscheck_ok", "missing", "kind", "kx"} <= set(header.split(","))
+    import csv
+    with open(tmp_path / "out" / "01_streamwise_map.csv") as fh:
+        rows = list(csv.DictReader(fh))
+    assert len(rows) == 4                      # one row per (H, k_x) point, each with its own grid and check
+    assert all(r["N"] == "48" and r["crosscheck_ok"] == "True" and r["method"] == "ultraspherical" for r in rows)
 
 
 def test_spectrum_at_kx_scene(tmp_path):
@@ -76,3 +82,23 @@ def test_bands_scene(tmp_path):
     br = res.analyses[1]["results"][0]
     assert br["branch_point"]["closed_form"] == pytest.approx(ell["H_c"], rel=1e-10)
     assert len(br["profiles"]) >= 2 and (tmp_path / "out" / "01_branch.png").exists()
+
+
+def test_winner_map_scene_one_checked_row_per_point(tmp_path):
+    """The which-mode-wins map: every CSV row is one (phi, H) point with its
+    own grid and check status; the dilute narrow channel is won by a
+    stationary k_x > 0 mode, the fig. 1 state by banding at the exact
+    k_x = 0 growth rate (L1 over beta)."""
+    import csv
+    scene = {"name": "wm", "parameters": {"phi": [0.02, 0.5], "e": 0.6, "H": [5.0, 20.0]},
+             "analyses": [{"streamwise_map": {"kx_max": 2.0, "n_kx": 16}}]}
+    res = run_scene(scene, tmp_path / "out")
+    m = res.analyses[0]["results"]
+    assert m["type"] == "winner"
+    with open(tmp_path / "out" / "00_streamwise_map.csv") as fh:
+        rows = {(float(r["phi"]), float(r["H"])): r for r in csv.DictReader(fh)}
+    assert len(rows) == 4 and all(r["N"].isdigit() and r["crosscheck_ok"] in ("True", "False") for r in rows.values())
+    assert rows[(0.02, 5.0)]["kind"] == "stationary" and float(rows[(0.02, 5.0)]["growth_rate"]) > 0
+    fig1 = rows[(0.5, 20.0)]
+    assert fig1["kind"] == "banding"
+    assert abs(float(fig1["growth_rate"]) - sb.dominant(sb.USF(0.5, 0.6, 20.0)).omega.real) < 1e-12

@@ -182,3 +182,22 @@ def test_streamwise_growth_map_labelled():
     ds = m.to_xarray()
     assert ds["growth_rate"].dims == ("H", "kx") and ds["kx"].attrs["units"].startswith("1/h")
     assert np.all(m.resolved) and np.all(m.growth > 0)       # the dilute stationary instability
+
+
+def test_growth_row_per_point_grids_agree_with_one_fine_grid():
+    """Each k_x of a row on the grid it needs (``point_N``: fewer points where
+    the critical layer is thick) gives the growth rates of one grid fine
+    enough for the largest k_x, to the resolution tolerance."""
+    from shearband_spectral.analysis.streamwise_maps import growth_row, point_N
+    s = sb.USF(0.5, 0.6, 60.0)
+    kx = [0.0, 0.02, 0.2, 2.0]
+    n = point_N(s, kx[1:])
+    assert n[0] < n[-1] and np.all(n % 16 == 0)
+    g, f, ok, grid = growth_row(s, kx)
+    assert grid[0] == 0 and list(grid[1:]) == list(n)
+    g2, f2, ok2, _ = growth_row(s, kx, N=int(n.max()) + 32)
+    assert np.all(ok) and np.all(ok2)
+    from shearband_spectral.solvers.solve import rate_scale
+    # the spectrum is closed under conjugation at every k_x: a leading pair's member is either sign of Im
+    w, w2 = g + 1j * np.abs(f), g2 + 1j * np.abs(f2)
+    assert np.max(np.abs(w - w2) / np.maximum(np.abs(w2), 1e-3 * rate_scale(s))) <= 1e-8

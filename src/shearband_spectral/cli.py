@@ -190,8 +190,11 @@ def _summary(res) -> str:
         elif t == "streamwise_dominant":
             for x in r[:5]:
                 w = x["omega"]
+                where = ("sup Re omega -> 0- as kx -> 0+ (long-wave density mode), "
+                         if x.get("long_wave_limit") else
+                         f"at kx={x['kx']:.4g}, omega = {w['re']:.6g}{w['im']:+.3g}i ")
                 lines.append(f"  streamwise phi={x['phi']:g} e={x['e']:g} H={x['H']:g}: first instability "
-                             f"{x['kind']} at kx={x['kx']:.4g}, omega = {w['re']:.6g}{w['im']:+.3g}i "
+                             f"{x['kind']} {where}"
                              f"(banding {x['banding']['re']:.6g}; {x['method']}, N={x['N']}): "
                              + (f"FAILED: {x['problem']}" if x.get("problem") else "ok"))
         elif t == "streamwise_map":

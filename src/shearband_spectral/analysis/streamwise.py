@@ -146,14 +146,14 @@ def _resolved_modes(fams, kx, sigma, scale, essential, m, vectors=True):
     return picked, clean
 
 
-def _follow(fam, kx, guess, x0, scale):
-    """The mode continuing to k_x: inverse iteration from the previous
-    eigenvector, shifted a little off the predicted eigenvalue."""
+def _follow(pencil, guess, x0, scale):
+    """The mode continuing to the pencil's k_x: inverse iteration from the
+    previous eigenvector, shifted a little off the predicted eigenvalue."""
     sigma = guess + 1e-7 * max(abs(guess), scale)
     try:
-        return nearest_eig(fam.pencil(kx), sigma, x0)
+        return nearest_eig(pencil, sigma, x0)
     except ArithmeticError:
-        lam, Z = sparse_eigs(fam.pencil(kx), 4, sigma, tol=1e-12)
+        lam, Z = sparse_eigs(pencil, 4, sigma, tol=1e-12)
         i = int(np.argmin(np.abs(lam - guess)))
         return lam[i], Z[:, i]
 
@@ -188,11 +188,12 @@ def track(state, kx_values, N: int, method: str = "ultraspherical", dense_every:
                 out[i], ok[i] = modes[0][0], clean
             continue
         kept = []
+        coarse, fine = fams[0].pencil(kx), fams[1].pencil(kx)
         for b, (w0, x, x2) in enumerate(modes):
             guess = w0 if b not in last else w0 + (w0 - last[b]) * (kx - kx_values[i - 1]) / (
                 kx_values[i - 1] - kx_values[i - 2])
-            w, xn = _follow(fams[0], kx, guess, x, scale)
-            w2, x2n = _follow(fams[1], kx, w, x2, scale)
+            w, xn = _follow(coarse, guess, x, scale)
+            w2, x2n = _follow(fine, w, x2, scale)
             if _drift(w, w2, scale) <= RESOLVED:
                 kept.append(((w, xn, x2n), w0))
         if not kept:                 # every branch lost: re-select at the next point
@@ -290,11 +291,11 @@ def streamwise_dominant(state, kx_max=None, N: int | None = None, method: str = 
         w0 = complex(omega_grid[j])
         # bounded Brent: the grid values beside a peak may belong to other branches,
         # so the followed branch need not be bracketed by them
-        res = minimize_scalar(lambda k: -_follow(fam, k, w0, x0, scale)[0].real,
+        res = minimize_scalar(lambda k: -_follow(fam.pencil(k), w0, x0, scale)[0].real,
                               bounds=(grid[j - 1], grid[j + 1]), method="bounded", options={"xatol": 1e-10})
         if -res.fun > w_star.real:
             kx_star = float(res.x)
-            w_star = complex(_follow(fam, kx_star, w0, x0, scale)[0])
+            w_star = complex(_follow(fam.pencil(kx_star), w0, x0, scale)[0])
             i = j
     # the long-wave density mode: sup approached as k_x → 0⁺
     long_wave = i == 0 and abs(omega_grid[0]) < 1e-2 * rate_scale(state) and omega_grid[0].real < 0

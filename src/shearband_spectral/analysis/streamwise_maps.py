@@ -3,7 +3,7 @@ which instability comes first.
 
 * ``growth_row`` / ``streamwise_growth_map``: the leading resolved growth rate
   on a (k_x, H) or (k_x, φ) grid — each row one continuation in k_x
-  (``streamwise.track``), so a 100 × 100 map costs 100 sweeps;
+  (``streamwise.track``), each k_x on the grid it needs (``point_N``);
 * ``streamwise_neutral_curve``: for each k_x the width H (or φ) where the
   leading growth rate changes sign, bracketed on a grid and polished by Brent's
   method on the followed eigenvalue;
@@ -37,31 +37,48 @@ def _values(name, v):
 
 
 def row_N(state, kx_max: float) -> int:
-    """Grid for a k_x row: the banding β at k_x = 0 and twice the critical
-    layer at the largest k_x; even."""
+    """Grid for k_x up to ``kx_max``: the banding β at k_x = 0 and twice the
+    critical layer at ``kx_max``; even."""
     b = dominant(state)
     n = max(minimum_N(b.beta or (b.beta_range[0] if b.beta_range else 1)), 2 * critical_layer_N(state, kx_max), 48)
     return int(n + n % 2)
 
 
+def point_N(state, kx_values) -> np.ndarray:
+    """The grid each k_x of a row gets when none is given: ``row_N`` at that
+    k_x, rounded up to a multiple of 16 (a few assembled families per row).
+    The critical layer thickens like k_x^{-1/3}, so the small-k_x half of a
+    log-spaced row needs a far smaller grid than its largest k_x; the dense
+    solve at every point costs N³, and one grid for the whole row spent most
+    of a wide channel's time on points that did not need it."""
+    b = dominant(state)
+    base = max(minimum_N(b.beta or (b.beta_range[0] if b.beta_range else 1)), 48)
+    kx = np.asarray(kx_values, dtype=float)
+    n = np.maximum(base, [2 * critical_layer_N(state, k) for k in kx])
+    return (16 * np.ceil(n / 16)).astype(int)
+
+
 def growth_row(state, kx_values, N: int | None = None, method: str = "ultraspherical"):
-    """(growth, frequency, resolved, N) of the leading mode along a k_x row;
-    k_x = 0 entries are the exact banding result (L1 over β)."""
+    """(growth, frequency, resolved, N) of the leading mode along a k_x row
+    (``N`` per point: the given grid, or ``point_N``); k_x = 0 entries are the
+    exact banding result (L1 over β, N = 0).  Every k_x > 0 gets a dense solve
+    of the whole spectrum and the resolution check (``streamwise.track``)."""
     kx = np.asarray(kx_values, dtype=float)
     if np.any(kx < 0):
         raise ValueError(f"kx values must be >= 0, got {kx[kx < 0][0]!r}")
-    N = row_N(state, float(kx.max())) if N is None else int(N)
+    grid = point_N(state, kx) if N is None else np.full(kx.size, int(N))
+    grid[kx == 0] = 0
     w = np.full(kx.size, np.nan + 0j)
     ok = np.zeros(kx.size, dtype=bool)
     zero = kx == 0
     if np.any(zero):
         w[zero], ok[zero] = dominant(state).omega, True
-    if np.any(~zero):
-        order = np.argsort(kx[~zero])
-        idx = np.nonzero(~zero)[0][order]
-        ww, rr = track(state, kx[idx], N, method)
+    for n in np.unique(grid[~zero]):
+        idx = np.nonzero(grid == n)[0]
+        idx = idx[np.argsort(kx[idx])]
+        ww, rr = track(state, kx[idx], int(n), method)
         w[idx], ok[idx] = ww, rr
-    return w.real, w.imag, ok, N
+    return w.real, w.imag, ok, grid
 
 
 @dataclass
@@ -75,7 +92,7 @@ class StreamwiseMap:
     growth: np.ndarray
     frequency: np.ndarray
     resolved: np.ndarray
-    N: list
+    N: np.ndarray
     method: str
     model: str = "full"
 
@@ -89,11 +106,13 @@ class StreamwiseMap:
              "frequency": (dims, np.where(self.resolved, self.frequency, np.nan),
                            {"long_name": "leading frequency Im ω", "units": "U_w/h"}),
              "resolved": (dims, self.resolved.astype(np.int8),
-                          {"long_name": "passed the resolution check (N vs N_check)"})},
+                          {"long_name": "passed the resolution check (N vs N_check)"}),
+             "N": (dims, np.asarray(self.N, dtype=np.int32),
+                   {"long_name": "Chebyshev degree of the solve (0: exact k_x = 0 result)"})},
             coords={k: (k, np.asarray(v), {"long_name": LONG[k], "units": UNITS[k]})
                     for k, v in self.coords.items()})
         ds.attrs.update({f"fixed_{k}": v for k, v in self.fixed.items()})
-        ds.attrs.update(method=self.method, N=" ".join(map(str, self.N)), variant=self.model)
+        ds.attrs.update(method=self.method, variant=self.model)
         return ds
 
 
@@ -113,7 +132,7 @@ def streamwise_growth_map(kx, other: str, values, fixed: dict, model=None, effec
     f = np.array([r[1] for r in rows])
     ok = np.array([r[2] for r in rows])
     return StreamwiseMap((other, "kx"), {other: values, "kx": kx}, dict(fixed), g, f, ok,
-                         [int(r[3]) for r in rows], method, (model.variant if model is not None else "full"))
+                         np.array([r[3] for r in rows]), method, (model.variant if model is not None else "full"))
 
 
 def streamwise_neutral_curve(kx, fixed: dict, H_range=(2.0, 400.0), n_H: int = 24, model=None, effects=None,
@@ -131,7 +150,7 @@ def streamwise_neutral_curve(kx, fixed: dict, H_range=(2.0, 400.0), n_H: int = 2
 
     def growth(k, H):
         s = USF(fixed["phi"], fixed["e"], H, model, effects)
-        g, _, ok, _ = growth_row(s, [k], N or row_N(s, k), method)
+        g, _, ok, _ = growth_row(s, [k], N, method)
         return g[0] if ok[0] else np.nan
 
     out = {"kx": kx.tolist(), "H": [], "fixed": dict(fixed)}

@@ -67,7 +67,7 @@ def map_row_task(model, fixed, other, value, kx_values, N, method):
     p = {**fixed, other: value}
     g, f, ok, n = growth_row(_state(model, p["phi"], p["e"], p["H"]), kx_values, N, method)
     return {"value": value, "growth": np.where(ok, g, np.nan).tolist(), "frequency": np.where(ok, f, np.nan).tolist(),
-            "resolved": ok.tolist(), "N": int(n), "method": method}
+            "resolved": ok.tolist(), "N": [int(x) for x in n], "method": method}
 
 
 def winner_task(model, phi, e, H, kx_max, n_kx, N, method):
@@ -128,6 +128,7 @@ def assemble(kind, parts, params):
             "kind": [[r["kind"] for r in row] for row in rows], "growth_rate": [[r["re"] for r in row] for row in rows],
             "frequency": [[r["im"] for r in row] for row in rows], "kx_star": [[r["kx"] for r in row] for row in rows],
             "banding": [[r["banding"] for r in row] for row in rows], "N": [[r["N"] for r in row] for row in rows],
+            "checked": [[bool(r["crosscheck_ok"]) for r in row] for row in rows],
             "method": parts[0]["method"] if parts else None, "crosscheck": None, "missing": 0,
             "crosscheck_ok": not bad, "problem": "; ".join(
                 f"{a}={p[a]:g} {b}={p[b]:g}: {p['problem']}" for p in bad[:5])}
@@ -248,9 +249,14 @@ def _write_map(stem, res, formats):
         if res["type"] == "winner":
             cols.update(kind=np.array(res["kind"], dtype=object).ravel(), kx_star=np.array(res["kx_star"]).ravel(),
                         banding_growth_rate=np.array(res["banding"]).ravel())
+            status = status_columns([{"method": res["method"], "N": int(n), "crosscheck_ok": bool(c)} for n, c in
+                                     zip(np.array(res["N"]).ravel(), np.array(res["checked"]).ravel())])
         else:
             cols["resolved"] = np.array(res["resolved"]).ravel()
-        files.append(write_csv(f"{stem}.csv", {**cols, **status_columns(res, A.size)}))
+            # one row per point: its own grid and check (a point without a resolved mode is not verified)
+            status = status_columns([{"method": res["method"], "N": int(n), "crosscheck_ok": bool(r)} for n, r in
+                                     zip(np.array(res["N"]).ravel(), cols["resolved"])])
+        files.append(write_csv(f"{stem}.csv", {**cols, **status}))
     if "png" in formats:
         files.append(save_figure(map_figure(res), f"{stem}.png"))
     return files

@@ -70,7 +70,21 @@ def _real_if_possible(sigma):
     return complex(sigma).real if complex(sigma).imag == 0 else complex(sigma)
 
 
-def _factor(pencil, A, B, sigma):
+def _interleaved(pencil, A, B):
+    """(P A Pᵀ, P B Pᵀ, P, P⁻¹) in CSC for the interleaving permutation P,
+    kept on the pencil: repeated factorizations of one pencil (inverse
+    iteration re-shifts, several followed modes) permute it once."""
+    cache = pencil.__dict__.setdefault("_interleaved_cache", {})
+    key = (id(A), id(B))
+    hit = cache.get(key)
+    if hit is None or hit[0] is not A or hit[1] is not B:
+        perm = _interleaving(pencil)
+        hit = cache[key] = (A, B, sp.csc_matrix(A[perm][:, perm]), sp.csc_matrix(B[perm][:, perm]), perm,
+                            np.argsort(perm))
+    return hit[2:]
+
+
+def _factor(pencil, A, B, sigma, dtype=None):
     """A solver for (A − σB) x = b.  Sparse pencils: SuperLU in the natural
     order with partial pivoting, after interleaving the fields coefficient by
     coefficient (the four banded blocks become one banded matrix, so there is
@@ -78,13 +92,14 @@ def _factor(pencil, A, B, sigma):
     N = 4096, where the default COLAMD order with threshold pivoting loses
     three digits.  Dense pencils (collocation): LAPACK getrf."""
     sigma = _real_if_possible(sigma)
-    dtype = _dtype(sigma, A, B)
-    M = A.astype(dtype) - sigma * B.astype(dtype)
+    dtype = dtype or _dtype(sigma, A, B)
     if pencil.sparse:
-        perm = _interleaving(pencil)
-        lu = spla.splu(M[perm][:, perm].tocsc(), permc_spec="NATURAL", diag_pivot_thresh=1.0)
-        inverse = np.argsort(perm)
+        Ap, Bp, perm, inverse = _interleaved(pencil, A, B)
+        M = Ap.astype(dtype, copy=False) - sigma * Bp.astype(dtype, copy=False) if sigma != 0 else \
+            Ap.astype(dtype)
+        lu = spla.splu(sp.csc_matrix(M), permc_spec="NATURAL", diag_pivot_thresh=1.0)
         return lambda b: lu.solve(np.ascontiguousarray(b[perm]))[inverse]
+    M = A.astype(dtype) - sigma * B.astype(dtype)
     lu = sla.lu_factor(M.toarray(), check_finite=True)
     return lambda b: sla.lu_solve(lu, b)
 
@@ -146,13 +161,12 @@ def nearest_eig(pencil, sigma: complex, x0=None, *, tol: float = 1e-13, maxiter:
     Returns (ω, z); raises ``ArithmeticError`` if it does not converge (two
     eigenvalues equally near σ)."""
     A, B, c = _equilibrated(pencil)
-    A, B = A.astype(complex), B.astype(complex)
     n = pencil.size
     x = np.cos(np.arange(n) + 1.0).astype(complex) if x0 is None else np.asarray(x0, complex) / c
     x /= np.linalg.norm(x)
     omega = None
     for restart in range(2):
-        solve = _factor(pencil, A, B, sigma)
+        solve = _factor(pencil, A, B, sigma, complex)
         for it in range(maxiter):
             y = solve(B @ x)
             new = sigma + 1.0 / np.vdot(x, y)           # Rayleigh quotient of W = (A − σB)^{-1} B
