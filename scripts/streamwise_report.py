@@ -1,10 +1,12 @@
 """Regenerate the numbers and figures of docs/streamwise.md: which instability
 comes first when streamwise-varying perturbations (k_x ≠ 0) are allowed.
 
-    python scripts/streamwise_report.py [--workers 2] [--quick]
+    python scripts/streamwise_report.py [--workers 2] [--quick] [--thermal-wall flux]
 
 Writes docs/figures/streamwise_*.png and docs/streamwise_data.json (the
-tables the doc quotes).  Every reported mode passed its resolution check and
+tables the doc quotes); with ``--thermal-wall flux`` (zero heat flux at the
+walls instead of the printed ∂T'/∂y = 0) the winner maps only, to
+docs/streamwise_data_flux.json and docs/figures/streamwise_winner_flux_e*.png.  Every reported mode passed its resolution check and
 its cross-check against the second discretization (``streamwise_dominant``).
 """
 from __future__ import annotations
@@ -30,25 +32,27 @@ def _point(args):
     import warnings
     import shearband_spectral as sb
     from shearband_spectral.analysis.streamwise_maps import winner_point
-    phi, e, H, variant = args
+    phi, e, H, variant, wall = args
     warnings.simplefilter("ignore")
     t0 = time.perf_counter()
     try:
-        r = winner_point(sb.USF(phi, e, H, sb.GDL(variant)), kx_max=min(KX_MAX, H / 2), n_kx=N_KX)
+        r = winner_point(sb.USF(phi, e, H, sb.GDL(variant), thermal_wall=wall), kx_max=min(KX_MAX, H / 2),
+                         n_kx=N_KX)
     except ValueError as exc:
         r = {"kind": "refused", "re": np.nan, "im": np.nan, "kx": np.nan, "banding": np.nan, "N": 0,
              "crosscheck_ok": False, "notes": [str(exc)[:200]]}
-    return {"phi": phi, "e": e, "H": H, "variant": variant, **r, "seconds": time.perf_counter() - t0}
+    return {"phi": phi, "e": e, "H": H, "variant": variant, "thermal_wall": wall, **r,
+            "seconds": time.perf_counter() - t0}
 
 
-def winner_maps(phis, Hs, es, variant, workers):
-    jobs = [(float(p), float(e), float(H), variant) for e in es for p in phis for H in Hs]
+def winner_maps(phis, Hs, es, variant, workers, wall="neumann"):
+    jobs = [(float(p), float(e), float(H), variant, wall) for e in es for p in phis for H in Hs]
     with ProcessPoolExecutor(workers) as pool:
         rows = list(pool.map(_point, jobs, chunksize=1))
     return rows
 
 
-def plot_winner(rows, e, path):
+def plot_winner(rows, e, path, wall="neumann"):
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
@@ -78,8 +82,10 @@ def plot_winner(rows, e, path):
     cb.ax.set_yticklabels([r"banding ($k_x = 0$)", r"stationary, $k_x > 0$", r"travelling, $k_x > 0$", "stable"])
     ax.set_xlabel(r"channel width $H$")
     ax.set_ylabel(r"solid fraction $\phi$")
-    ax.set_title(rf"which perturbation grows first, $e$ = {e:g} (numbers: the winning $k_x$, units of $1/h$)",
-                 fontsize=10)
+    where = (r"walls $\partial T'/\partial y = 0$ (as printed)" if wall == "neumann"
+             else r"zero-heat-flux walls $\kappa\,\partial T'/\partial y + \mu\,\partial\phi'/\partial y = 0$")
+    ax.set_title(rf"which perturbation grows first, $e$ = {e:g}; {where}" "\n"
+                 r"(numbers: the winning $k_x$, units of $1/h$)", fontsize=9)
     fig.tight_layout()
     fig.savefig(path, dpi=130)
     plt.close(fig)
@@ -134,6 +140,7 @@ def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--workers", type=int, default=2)
     ap.add_argument("--quick", action="store_true", help="a coarse grid (smoke test)")
+    ap.add_argument("--thermal-wall", choices=("neumann", "flux"), default="neumann")
     a = ap.parse_args(argv)
     FIG.mkdir(parents=True, exist_ok=True)
     if a.quick:
@@ -143,8 +150,15 @@ def main(argv=None):
         Hs = [2.0, 5.0, 10.0, 20.0, 40.0, 80.0, 160.0]
     es = [0.6, 0.9]
     t0 = time.perf_counter()
-    rows = winner_maps(phis, Hs, es, "full", a.workers)
+    rows = winner_maps(phis, Hs, es, "full", a.workers, a.thermal_wall)
     print(f"winner maps: {len(rows)} states in {time.perf_counter() - t0:.0f} s", file=sys.stderr)
+    if a.thermal_wall == "flux":
+        data = ROOT / "docs" / "streamwise_data_flux.json"
+        data.write_text(json.dumps({"kx_max": KX_MAX, "n_kx": N_KX, "thermal_wall": "flux", "rows": rows},
+                                   indent=1, default=float))
+        for e in es:
+            plot_winner(rows, e, FIG / f"streamwise_winner_flux_e{e:g}.png", "flux")
+        return
     out = {"kx_max": KX_MAX, "n_kx": N_KX, "rows": rows}
     data = ROOT / "docs" / "streamwise_data.json"
     data.write_text(json.dumps(out, indent=1, default=float))          # the maps first: they are the cost

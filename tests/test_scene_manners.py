@@ -30,7 +30,7 @@ def run(args, cwd, **kw):
 def test_shipped_scenes_are_the_configs_directory():
     shipped = runner.shipped_scenes()
     configs = {p.stem: p for p in sorted((ROOT / "configs").glob("*.yaml"))}
-    assert set(shipped) == set(configs) and len(shipped) == 29
+    assert set(shipped) == set(configs) and len(shipped) == 30
     for name in configs:   # configs/ is the user-facing copy of the package data
         assert shipped[name].read_bytes() == configs[name].read_bytes(), (
             f"configs/{name}.yaml differs from the shipped copy; copy it to src/shearband_spectral/scenes/shipped/")

@@ -116,7 +116,8 @@ class StreamwiseMap:
         return ds
 
 
-def streamwise_growth_map(kx, other: str, values, fixed: dict, model=None, effects=None, N=None,
+def streamwise_growth_map(kx, other: str, values, fixed: dict, model=None, effects=None,
+                          thermal_wall: str = "neumann", N=None,
                           method: str = "ultraspherical") -> StreamwiseMap:
     """Leading growth on the (k_x, ``other``) grid, ``other`` ∈ {"H", "phi", "e"};
     ``fixed`` holds the two remaining parameters."""
@@ -127,7 +128,7 @@ def streamwise_growth_map(kx, other: str, values, fixed: dict, model=None, effec
     rows = []
     for v in values:
         p = {**fixed, other: float(v)}
-        rows.append(growth_row(USF(p["phi"], p["e"], p["H"], model, effects), kx, N, method))
+        rows.append(growth_row(USF(p["phi"], p["e"], p["H"], model, effects, thermal_wall), kx, N, method))
     g = np.array([r[0] for r in rows])
     f = np.array([r[1] for r in rows])
     ok = np.array([r[2] for r in rows])
@@ -136,6 +137,7 @@ def streamwise_growth_map(kx, other: str, values, fixed: dict, model=None, effec
 
 
 def streamwise_neutral_curve(kx, fixed: dict, H_range=(2.0, 400.0), n_H: int = 24, model=None, effects=None,
+                             thermal_wall: str = "neumann",
                              method: str = "ultraspherical", N: int | None = None) -> dict:
     """For each k_x > 0: the widths H in ``H_range`` where the leading growth
     rate at that k_x changes sign (bracketed on a log grid of ``n_H`` widths,
@@ -149,7 +151,7 @@ def streamwise_neutral_curve(kx, fixed: dict, H_range=(2.0, 400.0), n_H: int = 2
     grid = np.geomspace(lo, hi, n_H)
 
     def growth(k, H):
-        s = USF(fixed["phi"], fixed["e"], H, model, effects)
+        s = USF(fixed["phi"], fixed["e"], H, model, effects, thermal_wall)
         g, _, ok, _ = growth_row(s, [k], N, method)
         return g[0] if ok[0] else np.nan
 
@@ -206,7 +208,7 @@ def winner_point(state, **kw) -> dict:
             "notes": list(r.notes)}
 
 
-def winner_map(axes: dict, fixed: dict, model=None, effects=None, **kw) -> WinnerMap:
+def winner_map(axes: dict, fixed: dict, model=None, effects=None, thermal_wall: str = "neumann", **kw) -> WinnerMap:
     """``axes``: two of {"phi", "e", "H"} → values; ``fixed``: the third."""
     names = tuple(axes)
     if len(names) != 2 or not set(names) <= {"phi", "e", "H"}:
@@ -219,7 +221,7 @@ def winner_map(axes: dict, fixed: dict, model=None, effects=None, **kw) -> Winne
     for i, va in enumerate(a):
         for j, vb in enumerate(b):
             p = {**fixed, names[0]: float(va), names[1]: float(vb)}
-            r = winner_point(USF(p["phi"], p["e"], p["H"], model, effects), **kw)
+            r = winner_point(USF(p["phi"], p["e"], p["H"], model, effects, thermal_wall), **kw)
             kind[i, j], g[i, j], f[i, j], k[i, j], band[i, j], chk[i, j] = (
                 r["kind"], r["re"], r["im"], r["kx"], r["banding"], r["crosscheck_ok"])
     return WinnerMap(names, {names[0]: a, names[1]: b}, dict(fixed), kind, g, f, k, band, chk)

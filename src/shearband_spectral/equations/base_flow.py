@@ -47,6 +47,7 @@ class ChannelProfile:
 
     scalar = True
     shape = ()
+    thermal_wall = "neumann"      # eq. BCsPerturbed; the zero-flux wall is defined for the USF only
 
     def __init__(self, phi, u, v, T, e, H, model: GDL | None = None, effects=None, *, steady: bool = False,
                  n_eval: int | None = None):

@@ -58,6 +58,7 @@ from ..discretization.chebyshev import (barycentric_matrix, chebyshev_nodes, cle
                                         interior_barycentric_weights)
 from ..equations.evaluate import linear_terms
 from .pencil import FIELDS, PencilFamily, check_N
+from .ultraspherical import wall_ratio
 
 
 @lru_cache(maxsize=32)
@@ -117,6 +118,23 @@ def field_maps(N: int, mean_free: bool) -> dict:
     return maps
 
 
+def flux_wall_maps(N: int, maps: dict, ratio: float) -> list:
+    """[C0, C1, C2] of the part of T' (and its derivatives) that φ's unknowns
+    carry under the zero-heat-flux wall ∂T'/∂y + r ∂φ'/∂y = 0: h_T gets
+    −r [h_φ(1/2) (1 + x)/2 + h_φ(−1/2) (1 − x)/2] on top of its part that
+    vanishes at both walls (h = ∂/∂y, x = 2y)."""
+    R = N + 1
+    m = N
+    ends = np.vstack([np.ones(R), (-1.0) ** np.arange(R)])          # values at x = +1, −1
+    at_walls = ends @ maps["phi"][1]                                   # h_φ(±1/2) per unknown
+    shapes = np.zeros((m, 2))
+    shapes[:2, 0] = (0.5, 0.5)                                         # (1 + x)/2
+    shapes[:2, 1] = (0.5, -0.5)                                        # (1 − x)/2
+    Lh = -ratio * shapes @ at_walls
+    D = _derivative(R)
+    return [_pad(_integral(m, 1), R) @ Lh, _pad(Lh, R), D @ _pad(Lh, R)]
+
+
 def collocation_family(state, N: int, streamwise: bool) -> PencilFamily:
     """The k_x-polynomial parts of the collocation problem for a scalar base
     state on N + 1 nodes (``streamwise``: the k_x ≠ 0 structure)."""
@@ -126,6 +144,10 @@ def collocation_family(state, N: int, streamwise: bool) -> PencilFamily:
     E = C.chebvander(2.0 * yi, N)                                    # values at the nodes, |entries| ≤ 1
     maps = field_maps(N, not streamwise)
     at_nodes = {f: [E @ Cn for Cn in maps[f]] for f in FIELDS}       # ∂^n f at the nodes
+    ratio = wall_ratio(state)
+    # ∂^n T' at the nodes carried by φ's unknowns (zero-heat-flux wall)
+    T_from_phi = flux_wall_maps(N, maps, ratio) if ratio else None
+    T_from_phi_nodes = [E @ Cn for Cn in T_from_phi] if ratio else None
     n = N - 1
     if streamwise:
         left_phi = np.eye(n)
@@ -141,6 +163,9 @@ def collocation_family(state, N: int, streamwise: bool) -> PencilFamily:
         coef = t.coefficient if t.constant else t.coefficient(yi)[:, None]
         key = (t.kx_power, t.equation, t.field)
         blocks[key] = blocks.get(key, 0.0) + coef * at_nodes[t.field][t.y_order]
+        if ratio and t.field == "T":
+            key = (t.kx_power, t.equation, "phi")
+            blocks[key] = blocks.get(key, 0.0) + coef * T_from_phi_nodes[t.y_order]
     sizes = {f: maps[f][0].shape[1] for f in FIELDS}
     lrows = {f: (sizes[f] if left[f] is not None else n) for f in FIELDS}
 
@@ -150,11 +175,15 @@ def collocation_family(state, N: int, streamwise: bool) -> PencilFamily:
     powers = sorted({b for b, _, _ in blocks})
     parts = {b: np.block([[proj(r, blocks[(b, r, c)]) if (b, r, c) in blocks else np.zeros((lrows[r], sizes[c]))
                            for c in FIELDS] for r in FIELDS]) for b in powers}
-    B = np.block([[proj(r, at_nodes[r][0]) if r == c else np.zeros((lrows[r], sizes[c])) for c in FIELDS]
-                  for r in FIELDS])
+    B = np.block([[proj(r, at_nodes[r][0]) if r == c else
+                   T_from_phi_nodes[0] if (ratio and (r, c) == ("T", "phi")) else
+                   np.zeros((lrows[r], sizes[c])) for c in FIELDS] for r in FIELDS])
 
     def coefficients(parts_):
-        return {f: maps[f][0] @ parts_[f] for f in FIELDS}
+        out = {f: maps[f][0] @ parts_[f] for f in FIELDS}
+        if ratio:
+            out["T"] = out["T"] + T_from_phi[0] @ parts_["phi"]
+        return out
 
     def evaluate(parts_, yq):
         x = 2.0 * yq

@@ -119,6 +119,7 @@ import scipy.sparse.linalg as spla
 from numpy.polynomial import chebyshev as C
 
 from ..equations.evaluate import linear_terms
+from .ultraspherical import wall_ratio
 from .pencil import FIELDS, check_kx, check_N
 
 INSTALL_HINT = "Dedalus is not installed; run `bash scripts/setup.sh` (builds dedalus==3.0.5 with CC=mpicc)"
@@ -220,7 +221,7 @@ class DedalusForm:
     """The Dedalus EVP for one N, one k_x structure and one set of terms (see
     module doc)."""
 
-    def __init__(self, N: int, terms, *, naive: bool = False, streamwise: bool = False):
+    def __init__(self, N: int, terms, *, naive: bool = False, streamwise: bool = False, flux_wall: bool = False):
         """``terms``: the state's ``equations.linear_terms`` (their signatures
         fix the problem; values are set by ``set_state``).  ``streamwise``:
         the k_x ≠ 0 structure (no gauge, φ' unconstrained).  ``naive=True``
@@ -280,10 +281,17 @@ class DedalusForm:
             for term in rhs[name]:
                 eq = eq - term
             problem.add_equation((eq, 0))
+        # zero heat flux at the walls: ∂T'/∂y + r ∂φ'/∂y = 0 (r = μ/κ, set by set_state);
+        # each wall value interpolated on its own basis, then summed (scalars)
+        self.flux_wall = bool(flux_wall)
+        self.wall_ratio = dist.Field(name="wall_ratio") if self.flux_wall else None
         for name, order in WALL_FIELDS.items():
             expr = f[name] if order == 0 else dy(f[name])
-            problem.add_equation((d3.Interpolate(expr, coord, -0.5), 0))
-            problem.add_equation((d3.Interpolate(expr, coord, 0.5), 0))
+            for side in (-0.5, 0.5):
+                bc = d3.Interpolate(expr, coord, side)
+                if name == "T" and self.flux_wall:
+                    bc = bc + self.wall_ratio * d3.Interpolate(dy(f["phi"]), coord, side)
+                problem.add_equation((bc, 0))
         if gauge:
             problem.add_equation((d3.Integrate(f["phi"], coord), 0))
         self.problem = problem
@@ -314,11 +322,16 @@ class DedalusForm:
             else:
                 grid = np.real(self.dist.local_grid(self.bases[t.field])).ravel()
                 values.append(tuple(np.asarray(factor * t.coefficient(grid), dtype=complex)))
-        values = tuple(values)
+        ratio = wall_ratio(state)
+        if bool(ratio) != self.flux_wall:
+            raise ValueError("the state's thermal wall does not match this Dedalus form")
+        values = tuple(values) + ((complex(ratio),) if self.flux_wall else ())
         if values == self.values and hasattr(self.subproblem, "L_min"):
             return
         for sig, value in zip(self.signatures, values):
             self.params[sig]["g"] = np.asarray(value) if isinstance(value, tuple) else value
+        if self.flux_wall:
+            self.wall_ratio["g"] = ratio
         self.solver.build_matrices([self.subproblem], ["M", "L"])
         self.values = values
         if self._index is None:
@@ -457,10 +470,11 @@ def dedalus_form(state, N: int, kx: float = 0.0) -> DedalusForm:
     signatures), with the state's coefficients at k_x loaded."""
     streamwise = kx != 0
     terms = linear_terms(state)
-    key = (N, streamwise, tuple(_signature(t) for t in terms if streamwise or t.kx_power == 0))
+    flux = bool(wall_ratio(state))
+    key = (N, streamwise, flux, tuple(_signature(t) for t in terms if streamwise or t.kx_power == 0))
     form = _CACHE.get(key)
     if form is None:
-        form = DedalusForm(N, terms, streamwise=streamwise)
+        form = DedalusForm(N, terms, streamwise=streamwise, flux_wall=flux)
         _CACHE[key] = form
         while len(_CACHE) > CACHE_SIZE:
             _CACHE.popitem(last=False)

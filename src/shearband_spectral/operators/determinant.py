@@ -15,7 +15,8 @@ the y → −y parity: L̃(−σ) = S L̃(σ) S, S = diag(1, −1, −1, 1).  So
 come in pairs ±σ_j, j = 1, 2, 3, functions of τ = σ² only, and the
 solutions split into the class "even" (φ', T' even in y, u', v' odd:
 cosh/sinh(σ_j Y)) and "odd" (the opposite).  Each class has three basis
-solutions and three wall conditions at Y = H/2 (u' = v' = ∂T'/∂Y = 0; the
+solutions and three wall conditions at Y = H/2 (u' = v' = ∂T'/∂Y = 0, or
+zero heat flux ∂(T' + (μ/κ) φ')/∂Y = 0 for ``thermal_wall="flux"``; the
 wall at −H/2 follows by symmetry): the 6 × 6 boundary determinant is the
 product of two 3 × 3 ones.
 
@@ -59,7 +60,7 @@ from .terms import FIELDS, INDEX, slot_coefficients
 
 EVEN = np.array([f in ("phi", "T") for f in FIELDS])       # φ', T': the cosh class of "even"
 PARITIES = ("even", "odd")
-_U, _V, _T = INDEX["u"], INDEX["v"], INDEX["T"]
+_PHI, _U, _V, _T = INDEX["phi"], INDEX["u"], INDEX["v"], INDEX["T"]
 _SAME = EVEN[:, None] == EVEN[None, :]
 
 
@@ -88,6 +89,9 @@ class Symbol:
     L: np.ndarray
     H: float
     scale: np.ndarray
+    # r̃ of the thermal wall row ∂(x_T + r̃ x_φ)/∂Y = 0 in the scaled fields:
+    # 0 for ∂T'/∂y = 0 (eq. BCsPerturbed), (μ/κ) φ0/T0 for zero heat flux
+    wall_phi: float = 0.0
 
     def __post_init__(self):
         odd_row = ~EVEN[:, None]
@@ -95,6 +99,12 @@ class Symbol:
         K1 = np.where(_SAME, self.L[2], 0.0) + np.where(~_SAME & odd_row, self.L[1], 0.0)
         object.__setattr__(self, "K0", K0.astype(complex))
         object.__setattr__(self, "K1", K1.astype(complex))
+
+    def thermal(self, X, axis: int = 0):
+        """The thermal wall functional x_T + r̃ x_φ of scaled field vectors
+        (fields along ``axis``)."""
+        X = np.moveaxis(np.asarray(X), axis, 0)
+        return X[_T] + self.wall_phi * X[_PHI] if self.wall_phi else X[_T]
 
     def matrix(self, sigma) -> np.ndarray:
         """L̃(σ), shape (..., 4, 4) for σ of shape (...)."""
@@ -130,7 +140,7 @@ def symbol(state) -> Symbol:
     parity_ok = np.all(L[1][_SAME] == 0) and np.all(L[0][~_SAME] == 0) and np.all(L[2][~_SAME] == 0)
     if not parity_ok:
         raise ValueError("the registry's operator has no y -> -y parity (phi, T even with u, v odd)")
-    return Symbol(L, H, scale)
+    return Symbol(L, H, scale, float(state.wall_flux_ratio) * float(state.phi) / float(state.T0))
 
 
 @dataclass(frozen=True)
@@ -215,7 +225,7 @@ def boundary_residuals(sym: Symbol, omega, parity) -> np.ndarray:
     tau, sigma, X = roots_batch(sym, w)
     z = sigma * sym.H / 2
     f = np.where((parity == "even")[:, None], wall_factor(z, "sinh"), wall_factor(z, "cosh"))
-    g = np.stack([X[:, _U], X[:, _V], sigma * X[:, _T]], axis=1)           # (m, 3, 3)
+    g = np.stack([X[:, _U], X[:, _V], sigma * sym.thermal(X, 1)], axis=1)           # (m, 3, 3)
     M = g * (f / np.maximum(1.0, np.abs(sigma)))[:, None, :]
     return np.linalg.svd(M, compute_uv=False)[:, -1]
 
@@ -234,7 +244,7 @@ def wall_matrix(sym: Symbol, r: Roots, parity: str) -> np.ndarray:
     exponential divided by its size at the wall, columns by max(1, |σ_j|)."""
     _check_parity(parity)
     f = wall_factor(r.sigma * sym.H / 2, "sinh" if parity == "even" else "cosh")
-    g = np.array([r.X[_U], r.X[_V], r.sigma * r.X[_T]])
+    g = np.array([r.X[_U], r.X[_V], r.sigma * sym.thermal(r.X)])
     return g * (f / np.maximum(1.0, np.abs(r.sigma)))[None, :]
 
 
@@ -266,10 +276,10 @@ def boundary_matrix_full(sym: Symbol, omega) -> np.ndarray:
     r = roots(sym, omega)
     H, s, X = sym.H, r.sigma, r.X
     far = np.exp(-s * H)                        # the other wall
-    top = np.array([X[_U], X[_V], s * X[_T]])
+    top = np.array([X[_U], X[_V], s * sym.thermal(X)])
     plus = np.vstack([top, top * far])          # e^{σ(Y − H/2)}: 1 at +H/2
-    minus = np.vstack([np.array([-X[_U], -X[_V], -s * X[_T]]) * far,
-                       np.array([-X[_U], -X[_V], -s * X[_T]])])
+    minus = np.vstack([np.array([-X[_U], -X[_V], -s * sym.thermal(X)]) * far,
+                       np.array([-X[_U], -X[_V], -s * sym.thermal(X)])])
     return np.hstack([plus, minus]) / np.maximum(1.0, np.abs(np.concatenate([s, s])))[None, :]
 
 
@@ -298,7 +308,7 @@ def _wall_parts(sym: Symbol, omega, weight, rho):
     det = np.linalg.det(K)
     rhs = np.broadcast_to(np.asarray(weight, dtype=complex), K.shape[:-1])[..., None]
     x = det[..., None] * np.linalg.solve(K, rhs)[..., 0]              # adj K · weight
-    g = np.stack([x[..., _U], x[..., _V], nodes * x[..., _T]], axis=-1)  # (nω, 5, 3)
+    g = np.stack([x[..., _U], x[..., _V], nodes * sym.thermal(x, -1)], axis=-1)  # (nω, 5, 3)
     powers = rho[:, None] ** np.arange(n)[None, :]
     G = np.fft.fft(g, axis=1) / n / powers[..., None]                 # coefficients of τ^m
     c = np.fft.fft(det, axis=1) / n / powers
@@ -390,7 +400,7 @@ def wall_degeneracy(sym: Symbol, omega) -> float:
         raise ValueError(f"expected three finite roots at omega={omega!r}")
     Z1 = Z[:, :3]
     T = np.linalg.solve(BB[:3, :3], AA[:3, :3])
-    M = np.array([Z1[_U], Z1[_V], Z1[_T] @ T])
+    M = np.array([Z1[_U], Z1[_V], sym.thermal(Z1) @ T])
     s = np.linalg.svd(M, compute_uv=False)
     return float(s[-1] / s[0])
 
@@ -407,7 +417,7 @@ def wall_function_at_roots(sym: Symbol, omega, ell) -> complex:
     _, _, vh = np.linalg.svd(K0[None] + tau[:, None, None] * K1[None])
     x = vh[:, -1, :].conj().T
     x = x / (np.asarray(ell) @ x)[None, :]
-    g = np.array([x[_U], x[_V], tau * x[_T]])
+    g = np.array([x[_U], x[_V], tau * sym.thermal(x)])
     vand = (tau[1] - tau[0]) * (tau[2] - tau[0]) * (tau[2] - tau[1])
     return complex(np.linalg.det(g) / vand)
 

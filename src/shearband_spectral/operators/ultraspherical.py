@@ -75,6 +75,25 @@ def _full_density_lift(M: int) -> sp.csr_matrix:
     return sp.identity(M, format="csr")[:, : M - 2]
 
 
+def _flux_wall_lift(M: int, ratio: float, phi_lift) -> sp.csr_matrix:
+    """(M × n_φ): the part of T' fixed by φ' under the zero-heat-flux wall
+    ∂T'/∂y + r ∂φ'/∂y = 0 (r = μ/κ).  T' = (Shen-Neumann part, ∂T'/∂y = 0 at
+    both walls) − r [φ'_x(1) ℓ₊ + φ'_x(−1) ℓ₋], with ℓ₊ = x/2 + x²/4 and
+    ℓ₋ = x/2 − x²/4 (ℓ₊' = 1, ℓ₋' = 0 at x = 1 and the reverse at x = −1).
+    Each of φ's trial functions (one parity) maps into ℓ₊ ± ℓ₋ = x or x²/2 of
+    the same parity, so the centro-symmetric real form survives.  Rank two,
+    but its rows are dense in the φ columns: the sparse LU of this pencil
+    fills in (fine at the N of k_x sweeps, costly at N ~ 10³)."""
+    n = np.arange(M, dtype=float)
+    d_plus, d_minus = n ** 2, (-1.0) ** (n + 1) * n ** 2           # T_n'(±1) in x
+    ell_plus = np.zeros(M)
+    ell_minus = np.zeros(M)
+    ell_plus[:3] = (1 / 8, 1 / 2, 1 / 8)                             # x/2 + x²/4 = T0/8 + T1/2 + T2/8
+    ell_minus[:3] = (-1 / 8, 1 / 2, -1 / 8)
+    R = -ratio * (np.outer(ell_plus, d_plus) + np.outer(ell_minus, d_minus))
+    return sp.csr_matrix(R @ phi_lift.toarray())
+
+
 def _term_operator(M: int, term) -> sp.csr_matrix:
     """coefficient(y) ∂^n/∂y^n from T coefficients into the equation's C^(K)."""
     K = LEVEL[term.equation]
@@ -92,6 +111,9 @@ def ultraspherical_family(state, N: int, streamwise: bool) -> PencilFamily:
     M = N + 1
     phi_lift = _full_density_lift(M) if streamwise else _mean_free_lift(M)
     lift = {"phi": phi_lift, **{f: _bc_lift(M, o) for f, o in BC_ORDER.items()}}
+    ratio = wall_ratio(state)
+    # cross[(f, g)]: coefficients of field f carried by the unknowns of field g ≠ f
+    cross = {("T", "phi"): _flux_wall_lift(M, ratio, phi_lift)} if ratio else {}
     rows = {"phi": slice(0 if streamwise else 1, M - 2), "u": slice(0, M - 2), "v": slice(0, M - 2),
             "T": slice(0, M - 2)}
     blocks: dict = {}
@@ -114,17 +136,50 @@ def ultraspherical_family(state, N: int, streamwise: bool) -> PencilFamily:
     B = sp.block_diag([us.convert(M, 0, LEVEL[f])[rows[f]] @ lift[f] for f in FIELDS], format="csr")
     if B.shape != (n, n):
         raise AssertionError("pencil blocks are inconsistent")
+    if cross:
+        for b in powers:
+            parts[b] = parts[b] + _cross_part(lambda r, f: blocks.get((b, r, f)), rows, cross, sizes)
+        B = B + _cross_part(lambda r, f: us.convert(M, 0, LEVEL[f]) if r == f else None, rows, cross, sizes)
+
+    def field_coefficients(parts_):
+        out = {f: np.asarray(lift[f] @ parts_[f]) for f in FIELDS}
+        for (f, g), R in cross.items():
+            out[f] = out[f] + np.asarray(R @ parts_[g])
+        return out
 
     def evaluate(parts_, yq):
         x = 2.0 * yq
-        return {f: C.chebval(x, lift[f] @ parts_[f]).T.reshape(len(yq), -1) for f in FIELDS}
+        return {f: C.chebval(x, c).T.reshape(len(yq), -1) for f, c in field_coefficients(parts_).items()}
 
-    def coefficients(parts_):
-        return {f: np.asarray(lift[f] @ parts_[f]) for f in FIELDS}
+    coefficients = field_coefficients
 
     return PencilFamily("ultraspherical", N, parts, B, sizes, evaluate, streamwise=streamwise,
                         field_scale=_field_scale(state), _coefficients=coefficients,
                         phase=_centro_phase(sizes) if streamwise and _uniform(state) else None)
+
+
+def wall_ratio(state) -> float:
+    """r of the thermal wall ∂T'/∂y + r ∂φ'/∂y = 0 (0: eq. BCsPerturbed as
+    printed); the zero-flux wall is defined for the USF only."""
+    wall = getattr(state, "thermal_wall", "neumann")
+    if wall == "neumann":
+        return 0.0
+    if not _uniform(state):
+        raise ValueError(f"thermal_wall={wall!r} is implemented for the USF only (a non-uniform base state's "
+                         "linearized wall flux has base-gradient terms)")
+    return float(state.wall_flux_ratio)
+
+
+def _cross_part(op, rows, cross, sizes):
+    """n × n: equation r's operator on field f applied to the part of f that
+    field g's unknowns carry (``cross[(f, g)]``), in block (r, g)."""
+    out = [[sp.csr_matrix((sizes[r], sizes[c])) for c in FIELDS] for r in FIELDS]
+    for (f, g), R in cross.items():
+        for i, r in enumerate(FIELDS):
+            A = op(r, f)
+            if A is not None:
+                out[i][FIELDS.index(g)] = out[i][FIELDS.index(g)] + A[rows[r]] @ R
+    return sp.bmat(out, format="csr")
 
 
 def _padded(blocks, b, rows, lift, sizes):

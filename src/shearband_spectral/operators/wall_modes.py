@@ -177,7 +177,7 @@ def wall_modes(state, n_samples: int = 32, sym=None) -> tuple:
     cache instead of giving a wrong answer).  ``sym``: the state's
     ``determinant.symbol`` when the caller has it already."""
     sym = symbol(state) if sym is None else sym
-    key = (float(state.phi), float(state.e), state.model, state.effects, n_samples)
+    key = (float(state.phi), float(state.e), state.model, state.effects, state.thermal_wall, n_samples)
     hit = _CACHE.get(key)
     if hit is not None and np.allclose(hit[0], sym.L, rtol=1e-13, atol=0.0):
         _CACHE.move_to_end(key)

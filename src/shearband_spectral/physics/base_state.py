@@ -14,6 +14,14 @@ from .effects import Effects
 from .gdl import GDL
 
 D = 2  # hard disks
+THERMAL_WALLS = ("neumann", "flux")
+
+
+def check_thermal_wall(value) -> str:
+    if value not in THERMAL_WALLS:
+        raise ValueError(f"thermal_wall must be one of {list(THERMAL_WALLS)} (neumann: dT'/dy = 0 as printed in "
+                         f"eq. BCsPerturbed; flux: zero heat flux kappa dT'/dy + mu dphi'/dy = 0), got {value!r}")
+    return value
 
 
 class USF:
@@ -34,6 +42,12 @@ class USF:
         Constitutive model (variant and χ parameters).
     effects : Effects or mapping, optional
         Which terms of the perturbation equations are assembled.
+    thermal_wall : {"neumann", "flux"}
+        The perturbation's thermal condition at the walls.  "neumann" is
+        eq. BCsPerturbed as printed, ∂T'/∂y = 0.  "flux" is zero heat flux,
+        κ ∂T'/∂y + μ ∂φ'/∂y = 0: with the Dufour term the printed condition
+        lets μ ∂φ'/∂y through the wall (docs/wall_modes.md); the two coincide
+        when the Dufour term is off.  The cos/sin modes of L1 satisfy both.
 
     Attributes
     ----------
@@ -46,11 +60,12 @@ class USF:
         The f_i and ∂f_i/∂φ.
     """
 
-    def __init__(self, phi, e, H, model: GDL | None = None, effects=None):
+    def __init__(self, phi, e, H, model: GDL | None = None, effects=None, thermal_wall: str = "neumann"):
         self.model = model if model is not None else GDL()
         if not isinstance(self.model, GDL):
             raise ValueError(f"model must be a GDL instance, got {self.model!r}")
         self.effects = Effects.from_mapping(effects)
+        self.thermal_wall = check_thermal_wall(thermal_wall)
         phi, e = self.model.check(phi, e, e_max_open=True)
         H = in_range("H", H, 0.0, np.inf, lo_open=True, hi_open=True, note="channel width in particle diameters")
         phi, e, H = np.broadcast_arrays(phi, e, H)
@@ -93,6 +108,8 @@ class USF:
         # error messages, logs) that hid them would describe another state
         off = tuple(name for name, on in self.effects.as_dict().items() if not on)
         tail = f", effects_off={off!r}" if off else ""
+        if self.thermal_wall != "neumann":
+            tail += f", thermal_wall={self.thermal_wall!r}"
         if self.scalar:
             return (f"USF(phi={float(self.phi)!r}, e={float(self.e)!r}, H={float(self.H)!r}, "
                     f"variant={self.model.variant!r}{tail})")
@@ -100,4 +117,12 @@ class USF:
 
     def with_width(self, H) -> "USF":
         """Same (φ, e, model, effects) at another channel width."""
-        return USF(self.phi, self.e, H, self.model, self.effects)
+        return USF(self.phi, self.e, H, self.model, self.effects, self.thermal_wall)
+
+    @property
+    def wall_flux_ratio(self):
+        """r in the thermal wall condition ∂T'/∂y + r ∂φ'/∂y = 0: μ/κ for the
+        zero-flux wall with the Dufour term on, else 0 (eq. BCsPerturbed)."""
+        if self.thermal_wall == "flux" and self.effects.dufour:
+            return self.mu / self.kappa
+        return np.zeros_like(self.phi)

@@ -91,6 +91,8 @@ class ModelSpec(_Strict):
     phi_f: Annotated[float, Field(gt=0, lt=1, allow_inf_nan=False)] = 0.69
     phi_c: Annotated[float, Field(gt=0, le=1, allow_inf_nan=False)] = 0.82
     effects: EffectsSpec = EffectsSpec()
+    # the perturbation's thermal wall: dT'/dy = 0 as printed, or zero heat flux (docs/wall_modes.md)
+    thermal_wall: Literal["neumann", "flux"] = "neumann"
 
     @model_validator(mode="after")
     def _order(self):
@@ -405,6 +407,9 @@ def load_scene(source) -> Scene:
             problems += _range_problems(local, (*where, "parameters"), model.phi_c)
         if (local or params) is not None:
             problems += _combination_problems(entry, local or params, where)
+        if model.thermal_wall == "flux" and entry.kind in ("branch", "landau"):
+            problems.append((("model", "thermal_wall"), f"'flux' applies to the linear operators about the USF; "
+                             f"{entry.kind} does not take it (the band solver keeps eq. BCsPerturbed)"))
     if problems:
         found = [(line_of(root, loc) if root is not None else None, loc, msg) for loc, msg in dict.fromkeys(problems)]
         found.sort(key=lambda f: f[0] or 0)      # file order (stable: key order without a file)

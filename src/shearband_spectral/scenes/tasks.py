@@ -36,7 +36,7 @@ def model_of(spec: dict) -> GDL:
 
 
 def _state(spec, phi, e, H):
-    return USF(phi, e, H, model_of(spec), spec["effects"])
+    return USF(phi, e, H, model_of(spec), spec["effects"], spec.get("thermal_wall", "neumann"))
 
 
 def _c(z) -> dict:

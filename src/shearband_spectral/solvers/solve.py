@@ -117,7 +117,7 @@ def family(method: str, state, N: int, streamwise: bool):
     """The assembled k_x-polynomial parts for (method, state, N), cached: the
     resolution check, recoveries and k_x sweeps reuse one assembly."""
     key = ((method, N, bool(streamwise), float(state.phi), float(state.e), float(state.H), state.model,
-            state.effects) if _uniform(state) else (method, N, bool(streamwise), id(state)))
+            state.effects, state.thermal_wall) if _uniform(state) else (method, N, bool(streamwise), id(state)))
     hit = _FAMILY_CACHE.get(key)
     if hit is None or hit[0] is not state and not _uniform(state):
         hit = _FAMILY_CACHE[key] = (state, FAMILIES[method](state, N, streamwise=streamwise))

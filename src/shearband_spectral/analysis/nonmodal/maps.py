@@ -101,6 +101,7 @@ class GrowthMap:
 
 
 def growth_map_H_phi(phi, H, e: float = 0.6, *, model: GDL | None = None, effects=None,
+                     thermal_wall: str = "neumann",
                      norm="energy") -> GrowthMap:
     """G_max over widths H (1-D) × densities φ (1-D) at k_x = 0 (cos/sin
     family, exact), with the dominant growth rate ω^d for stability."""
@@ -115,7 +116,7 @@ def growth_map_H_phi(phi, H, e: float = 0.6, *, model: GDL | None = None, effect
     beta = np.empty(G.shape, dtype=int)
     name = None
     for j, p in enumerate(phi):
-        st = USF(p, e, float(H[0]), model, effects)
+        st = USF(p, e, float(H[0]), model, effects, thermal_wall)
         name = name or energy_norm(st, norm).name
         w, _, _ = dominant_over_widths(p, e, H, model, effects)
         rate[:, j] = np.real(w)
@@ -128,7 +129,8 @@ def growth_map_H_phi(phi, H, e: float = 0.6, *, model: GDL | None = None, effect
 
 
 def growth_map_kx_H(kx, H, phi: float = 0.3, e: float = 0.6, *, N=None, norm="energy", model: GDL | None = None,
-                    effects=None, modes: str = "resolved", check: bool = True, tol: float = 1e-2) -> GrowthMap:
+                    effects=None, thermal_wall: str = "neumann", modes: str = "resolved", check: bool = True,
+                    tol: float = 1e-2) -> GrowthMap:
     """G_max over k_x (1-D, >= 0) × H (1-D) at one (φ, e) from the wall-bounded
     pencil (``transient_growth`` with its automatic time grid and its
     convergence check at ``tol``; N=None: ``growth.default_N`` per point, or a
@@ -144,7 +146,7 @@ def growth_map_kx_H(kx, H, phi: float = 0.3, e: float = 0.6, *, N=None, norm="en
     Ns = np.zeros(shape, dtype=int)
     name = None
     for j, h in enumerate(H):
-        st = USF(phi, e, float(h), model, effects)
+        st = USF(phi, e, float(h), model, effects, thermal_wall)
         name = name or energy_norm(st, norm).name
         for i, k in enumerate(kx):
             m = "L1" if k == 0 else modes
