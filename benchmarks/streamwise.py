@@ -51,6 +51,7 @@ def dedalus_loop(state, N, kxs, target):
     form = _FORMS[N]
     out = []
     for kx in kxs:
+        form.values = None          # the anchor builds its matrices at every k_x (no reuse between repeats)
         form.set_state(state, kx)
         v0 = np.cos(np.arange(form.size) + 1.0).astype(complex)
         form.solver.solve_sparse(form.subproblem, N=6, target=target, v0=v0)
