@@ -240,3 +240,16 @@ def test_bad_input_gives_clear_messages_and_keeps_the_partial_branch():
     br = band_branch(0.5, E, (12.0, 60.0), N=16, ds_max=0.5, phi_margin=0.03)
     assert br.status == "left_domain" and "phi_c" in br.message and len(br) > 5
     assert br.points[-1]["structure"]["phi_max"] >= 0.82 - 0.03
+
+
+def test_solve_refuses_a_grid_that_truncates_the_base_profile(band14):
+    """Below the profile's degree the operator's coefficients are truncated:
+    measured on the band at (0.5, 0.6, 14) of degree 64, a solve at N = 32 passed its resolution
+    check yet lost the leading mode (reported −0.161 ± 0.650i, true −0.00132);
+    it must refuse, naming the minimum, and the band's own degree must work."""
+    deg = band14.N
+    with pytest.raises(ValueError, match=f"N >= {deg}"):
+        sb.solve(band14.profile, N=deg // 2, crosscheck=False)
+    ok = sb.solve(band14.profile, N=deg, crosscheck=False)
+    fine = sb.solve(band14.profile, N=deg + 32, crosscheck=False)
+    assert abs(ok.eigenvalues[0] - fine.eigenvalues[0]) <= 1e-9 * max(abs(fine.eigenvalues[0]), 1e-3)

@@ -26,6 +26,11 @@ from .analysis.complete import complete_spectrum, wall_mode_report
 from .analysis.streamwise import streamwise_dominant, StreamwiseDominant, classify, essential_spectrum
 from .analysis.streamwise_maps import streamwise_growth_map, streamwise_neutral_curve, winner_map
 from .analysis.nonmodal import transient_growth, pseudospectrum, energy_norm, TransientGrowth, Pseudospectrum
+from .analysis.bands import (
+    steady_band, split_band, band_branch, band_stability, landau_coefficient, tricritical_point,
+    SteadyBand, BandBranch, BandStability, LandauCoefficient, TricriticalPoint, NewtonError,
+)
+from .analysis.simulation import simulate, SimulationResult, SimulationInterrupted
 
 
 def run_scene(source, out=None, *, workers: int | None = None, overwrite: bool = False, quiet: bool = True,
@@ -71,4 +76,7 @@ __all__ = [
     "complete_spectrum", "wall_mode_report", "streamwise_dominant", "StreamwiseDominant", "classify",
     "essential_spectrum", "streamwise_growth_map", "streamwise_neutral_curve", "winner_map", "transient_growth",
     "pseudospectrum", "energy_norm", "TransientGrowth", "Pseudospectrum",
+    "steady_band", "split_band", "band_branch", "band_stability", "landau_coefficient", "tricritical_point",
+    "SteadyBand", "BandBranch", "BandStability", "LandauCoefficient", "TricriticalPoint", "NewtonError",
+    "simulate", "SimulationResult", "SimulationInterrupted",
 ]

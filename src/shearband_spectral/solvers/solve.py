@@ -92,6 +92,14 @@ def _check_state(state):
         raise ValueError(f"solve needs a single state (scalar phi, e, H), got shape {state.shape}")
 
 
+def _effective_degree(c, tol: float = 1e-13) -> int:
+    """Degree of a Chebyshev series after dropping trailing coefficients below
+    ``tol`` relative to its largest (round-off of a converged profile)."""
+    a = np.abs(np.asarray(c, dtype=float))
+    keep = np.nonzero(a > tol * max(a.max(), 1e-300))[0]
+    return int(keep[-1]) if keep.size else 0
+
+
 def _uniform(state) -> bool:
     from ..physics.base_state import USF
     return isinstance(state, USF)
@@ -210,6 +218,13 @@ def solve(state, N: int = 64, method: str = "ultraspherical", k: int | None = No
         raise ValueError(f"the linear problem is ill-posed at {state!r}: a diffusivity of the operator is negative "
                          "(e.g. kappa < 0 in the kinetic variant near its no-USF boundary); its growth rates rise "
                          "without bound with resolution, so no grid has a leading mode to report")
+    if not _uniform(state):
+        degree = max(_effective_degree(p.coefficients) for p in state.profiles.values())
+        if N < degree:
+            # the operator's coefficients would be truncated to degree N: the spectrum of another base state,
+            # and the resolution check (N against N_check, both truncated) cannot tell
+            raise ValueError(f"N={N} is below the base profile's Chebyshev degree {degree} (coefficients above "
+                             f"1e-13 of the largest): its coefficients would be truncated; use N >= {degree}")
     if kx != 0 and N < critical_layer_N(state, kx):
         raise ValueError(f"N={N} is too small for kx={kx:g} at H={float(state.H):g}: the critical layer "
                          f"(ν/k_x)^(1/3) needs N >= {critical_layer_N(state, kx)}")
