@@ -134,3 +134,39 @@ def test_scene_thermal_wall_reaches_the_solve_and_bad_values_name_the_key(tmp_pa
         with pytest.raises(SceneError, match=words):
             run_scene({"name": "bad", "model": model, "analyses": [analysis]}, tmp_path / "bad")
         assert not (tmp_path / "bad").exists()
+
+
+@pytest.mark.parametrize("mean_free", [True, False])
+def test_flux_wall_density_basis_has_two_wall_slopes(mean_free):
+    """The φ' trial functions of the flux wall: zero wall slope for all but
+    two, zero mean at k_x = 0, and the same span as the plain basis."""
+    from numpy.polynomial import chebyshev as C
+    from shearband_spectral.operators.ultraspherical import _flux_wall_density_lift
+    M = 301
+    L = _flux_wall_density_lift(M, mean_free).toarray()
+    slopes = np.array([[C.chebval(x, C.chebder(L[:, j])) for x in (-1.0, 1.0)] for j in range(L.shape[1])])
+    scale = np.arange(1, L.shape[1] + 2)[:L.shape[1]] ** 2 * np.abs(L).max(axis=0)
+    assert np.count_nonzero(np.abs(slopes).max(axis=1) > 1e-12 * scale) == 2
+    assert np.linalg.matrix_rank(L) == L.shape[1] == (M - 3 if mean_free else M - 2)
+    if mean_free:
+        means = np.array([C.chebval(1.0, C.chebint(L[:, j], lbnd=-1)) for j in range(L.shape[1])])
+        assert np.max(np.abs(means)) < 1e-13
+
+
+def test_flux_wall_pencil_stays_banded():
+    """The flux wall couples T' to the two φ' functions with a wall slope: the
+    interleaved pencil keeps a bandwidth independent of N (dense wall-slope
+    rows would make it ~N, and its sparse LU fill in)."""
+    from shearband_spectral.operators.ultraspherical import ultraspherical_family
+    from shearband_spectral.solvers.eig import _interleaving
+
+    def bandwidth(pencil):
+        perm = _interleaving(pencil)
+        M = (abs(pencil.A) + abs(pencil.B)).tocsr()[perm][:, perm].tocoo()
+        return int(np.max(np.abs(M.col - M.row)))
+
+    for streamwise in (False, True):
+        kx = 0.5 if streamwise else 0.0
+        bw = {(w, N): bandwidth(ultraspherical_family(sb.USF(0.5, 0.6, 20.0, thermal_wall=w), N, streamwise).pencil(kx))
+              for w in ("neumann", "flux") for N in (128, 512)}
+        assert bw[("flux", 512)] == bw[("flux", 128)] <= bw[("neumann", 512)] + 8, bw

@@ -75,23 +75,70 @@ def _full_density_lift(M: int) -> sp.csr_matrix:
     return sp.identity(M, format="csr")[:, : M - 2]
 
 
+def _flux_wall_density_lift(M: int, mean_free: bool) -> sp.csr_matrix:
+    """φ' trial functions for the zero-flux wall whose wall slopes vanish for
+    all but two (T_1 and T_2, or T_2 + T_0/3 with zero mean), so that the lift
+    of T' by φ'_x(±1) below touches two columns, not all: the pencil stays
+    banded (with dense wall-slope rows its sparse LU filled in, 40 s at
+    N = 2048).  Column n − (1 if mean_free else 0) holds the function led by
+    T_n, as in the plain bases:
+    unconstrained (k_x ≠ 0): T_0, T_1, T_2, T_n − (n/(n−2))² T_{n−2} (n ≥ 3);
+    zero mean (k_x = 0): T_1, T_2 + T_0/3, for odd n ≥ 3 the same two-term
+    combination (odd: zero mean), for even n ≥ 4 T_n + a T_{n−2} + c T_{n−4}
+    with zero slope and zero mean — a, c in exact rational arithmetic (the
+    2 × 2 system is near-singular for large n, its solution tends to (−2, 1))."""
+    from fractions import Fraction
+    top = M - 3                                   # φ' has degree N − 2 = M − 3
+    rows, cols, vals = [], [], []
+
+    def put(col, terms):
+        for k, v in terms:
+            rows.append(k)
+            cols.append(col)
+            vals.append(float(v))
+
+    mean = lambda k: Fraction(1, 1 - k * k)      # ∝ ∫ T_k over the channel (even k)  # noqa: E731
+    first = 1 if mean_free else 0
+    for n in range(first, top + 1):
+        col = n - first
+        if n <= 1:
+            put(col, [(n, 1)])
+        elif n == 2:
+            put(col, [(2, 1), (0, Fraction(1, 3))] if mean_free else [(2, 1)])
+        elif n % 2 == 1 or not mean_free:
+            put(col, [(n, 1), (n - 2, -Fraction(n * n, (n - 2) ** 2))])
+        else:
+            p, q = Fraction((n - 2) ** 2), Fraction((n - 4) ** 2)
+            mp, mq = mean(n - 2), mean(n - 4)
+            det = p * mq - q * mp
+            a = (-n * n * mq + q * mean(n)) / det
+            c = (-p * mean(n) + n * n * mp) / det
+            put(col, [(n, 1), (n - 2, a), (n - 4, c)])
+    size = top + 1 - first
+    return sp.csr_matrix((vals, (rows, cols)), shape=(M, size))
+
+
 def _flux_wall_lift(M: int, ratio: float, phi_lift) -> sp.csr_matrix:
     """(M × n_φ): the part of T' fixed by φ' under the zero-heat-flux wall
     ∂T'/∂y + r ∂φ'/∂y = 0 (r = μ/κ).  T' = (Shen-Neumann part, ∂T'/∂y = 0 at
     both walls) − r [φ'_x(1) ℓ₊ + φ'_x(−1) ℓ₋], with ℓ₊ = x/2 + x²/4 and
     ℓ₋ = x/2 − x²/4 (ℓ₊' = 1, ℓ₋' = 0 at x = 1 and the reverse at x = −1).
     Each of φ's trial functions (one parity) maps into ℓ₊ ± ℓ₋ = x or x²/2 of
-    the same parity, so the centro-symmetric real form survives.  Rank two,
-    but its rows are dense in the φ columns: the sparse LU of this pencil
-    fills in (fine at the N of k_x sweeps, costly at N ~ 10³)."""
+    the same parity, so the centro-symmetric real form survives.  Rank two;
+    on the basis of ``_flux_wall_density_lift`` it has two nonzero columns."""
     n = np.arange(M, dtype=float)
     d_plus, d_minus = n ** 2, (-1.0) ** (n + 1) * n ** 2           # T_n'(±1) in x
     ell_plus = np.zeros(M)
     ell_minus = np.zeros(M)
     ell_plus[:3] = (1 / 8, 1 / 2, 1 / 8)                             # x/2 + x²/4 = T0/8 + T1/2 + T2/8
     ell_minus[:3] = (-1 / 8, 1 / 2, -1 / 8)
-    R = -ratio * (np.outer(ell_plus, d_plus) + np.outer(ell_minus, d_minus))
-    return sp.csr_matrix(R @ phi_lift.toarray())
+    L = phi_lift.toarray()
+    slopes = np.vstack([d_plus, d_minus]) @ L                         # φ'_x(±1) of each trial function
+    # trial functions built with zero slope give round-off here (sums of n²-sized terms): exact zeros
+    size = np.vstack([np.abs(d_plus), np.abs(d_minus)]) @ np.abs(L)
+    slopes[np.abs(slopes) <= 1e-12 * size] = 0.0
+    R = -ratio * (np.outer(ell_plus, slopes[0]) + np.outer(ell_minus, slopes[1]))
+    return sp.csr_matrix(R)
 
 
 def _term_operator(M: int, term) -> sp.csr_matrix:
@@ -109,9 +156,12 @@ def ultraspherical_family(state, N: int, streamwise: bool) -> PencilFamily:
     k_x = 0 one (zero-mean φ')."""
     N = check_N(N)
     M = N + 1
-    phi_lift = _full_density_lift(M) if streamwise else _mean_free_lift(M)
-    lift = {"phi": phi_lift, **{f: _bc_lift(M, o) for f, o in BC_ORDER.items()}}
     ratio = wall_ratio(state)
+    if ratio:
+        phi_lift = _flux_wall_density_lift(M, mean_free=not streamwise)
+    else:
+        phi_lift = _full_density_lift(M) if streamwise else _mean_free_lift(M)
+    lift = {"phi": phi_lift, **{f: _bc_lift(M, o) for f, o in BC_ORDER.items()}}
     # cross[(f, g)]: coefficients of field f carried by the unknowns of field g ≠ f
     cross = {("T", "phi"): _flux_wall_lift(M, ratio, phi_lift)} if ratio else {}
     rows = {"phi": slice(0 if streamwise else 1, M - 2), "u": slice(0, M - 2), "v": slice(0, M - 2),
