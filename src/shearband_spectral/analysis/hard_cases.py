@@ -66,8 +66,8 @@ CASES = (
     HardCase("huge channel, e = 0.9", 0.6, 0.9, 1e4, "dominant β = 225, N = 587", T10),
     HardCase("huge channel, e = 0.5", 0.6, 0.5, 1e4, "dominant β = 868, N = 2194", T10,
              not_run={"collocation": "dense N = 2194 LU (8772², 600 MB): about a minute; "
-                                     "scripts/robustness_report.py runs it",
-                      "dedalus": "N = 2194 build: minutes; scripts/robustness_report.py runs it"}),
+                                     "`scripts/robustness_report.py --all-cases` runs it",
+                      "dedalus": "N = 2194 build: minutes; `scripts/robustness_report.py --all-cases` runs it"}),
     HardCase("narrow channel", 0.5, 0.6, 0.5, "H = 0.5: strongly damped, β = 1", T10),
     HardCase("high mode β = 200", 0.5, 0.6, 20, "mode β = 200 at H = 20, N = 524", T10, beta=200),
     HardCase("neutral, stable side", 0.5, 0.6, _neutral_width(-1), "H = H_c (1 − 1e-9): ω^d ≈ −7e-12", T10),
