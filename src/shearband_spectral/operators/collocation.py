@@ -13,7 +13,8 @@ one exact differentiation:
 
 (I the indefinite integral from the lower wall), so the wall conditions
 u' = v' = 0 and ∂T'/∂y = 0 at y = ±1/2 (eq. BCsPerturbed plus impermeability)
-hold exactly.  Why: a nodal-value collocation matrix of d²/dy² has entries
+hold exactly; the zero-heat-flux wall (``thermal_wall="flux"``) adds to h_T
+a linear lift by h_φ at the walls (``flux_wall_maps``).  Why: a nodal-value collocation matrix of d²/dy² has entries
 O(N⁴), and the backward error of an eigen-solve is relative to them — the
 leading eigenvalues (|ω| ~ 1e-3) lost accuracy like N⁴ (1.5e-8 relative at
 N = 128 for (0.5, 0.6, 20)).  Here the largest entries are O(N²) and the

@@ -21,6 +21,9 @@ eigenvalues stay at the 1e-13 level up to N = 4096 with a shift-invert solve
 * Boundary conditions (u' = v' = 0, ∂T'/∂y = 0 at y = ±1/2) are built into
   the trial basis (Shen's banded recombinations of T_n, which satisfy them
   exactly); those equations drop their two highest rows (the tau rows).
+  The zero-heat-flux wall (``thermal_wall="flux"``: ∂T'/∂y + (μ/κ) ∂φ'/∂y = 0)
+  lifts T' by the wall slopes of φ' (``_flux_wall_lift``), on φ' trial
+  functions of which only two have a wall slope (``_flux_wall_density_lift``).
 * Mass at k_x = 0: ∫φ' dy = 0 is built in the same way (ψ_n = T_n + α_n T_{n−2}),
   and continuity drops its row 0.  For even N this loses nothing: the mean
   of the continuity equation is ω∫φ' + [flux] = 0 identically, a combination of
