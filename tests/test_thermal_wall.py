@@ -121,14 +121,18 @@ def test_flux_wall_bad_input_and_repr():
 
 
 def test_scene_thermal_wall_reaches_the_solve_and_bad_values_name_the_key(tmp_path):
+    """model.thermal_wall reaches every task: at (0.02, 0.6, 5), k_x = 0.99 the
+    printed wall's leading mode grows (+0.0277), the flux wall's decays (−0.196)."""
     from shearband_spectral.scenes.runner import run_scene
     from shearband_spectral.scenes.schema import SceneError
-    res = run_scene({"name": "fw", "model": {"thermal_wall": "flux"},
-                     "parameters": {"phi": 0.22, "e": 0.45, "H": 9.0},
-                     "analyses": [{"spectrum": {"N": 32}}]}, tmp_path / "out")
-    modes = res.analyses[0]["results"][0]["eigenvalues"]
-    assert res.ok and {m["family"] for m in modes} == {"L1"}
-    assert not any(abs(m["re"] + 2.12379786) < 1e-3 for m in modes)     # the printed wall's wall mode
+    lead = {}
+    for wall in ("neumann", "flux"):
+        res = run_scene({"name": "fw", "model": {"thermal_wall": wall},
+                         "parameters": {"phi": 0.02, "e": 0.6, "H": 5.0, "kx": 0.99},
+                         "analyses": [{"spectrum": {"N": 72}}]}, tmp_path / wall)
+        assert res.ok
+        lead[wall] = res.analyses[0]["results"][0]["eigenvalues"][0]["re"]
+    assert abs(lead["neumann"] - 0.0276566) < 1e-6 and abs(lead["flux"] + 0.1964854) < 1e-6, lead
     for model, analysis, words in (({"thermal_wall": "adiabatic"}, "dominant", "thermal_wall"),
                                    ({"thermal_wall": "flux"}, "landau", "band solver")):
         with pytest.raises(SceneError, match=words):

@@ -136,6 +136,8 @@ def _check(r) -> str:
 
 def _summary(res) -> str:
     lines = [f"wrote {len(res.files)} files to {res.out} ({res.computed} tasks computed, {res.reused} reused)"]
+    if (res.scene.get("model") or {}).get("thermal_wall", "neumann") != "neumann":
+        lines.append("  thermal wall: zero heat flux (kappa dT'/dy + mu dphi'/dy = 0), not the printed dT'/dy = 0")
     for a in res.analyses:
         t, r = a["type"], a["results"]
         if t == "dominant":
@@ -190,7 +192,7 @@ def _summary(res) -> str:
         elif t == "streamwise_dominant":
             for x in r[:5]:
                 w = x["omega"]
-                where = ("sup Re omega -> 0- as kx -> 0+ (long-wave density mode), "
+                where = ("(sup Re omega -> 0- as kx -> 0+: the long-wave density mode) "
                          if x.get("long_wave_limit") else
                          f"at kx={x['kx']:.4g}, omega = {w['re']:.6g}{w['im']:+.3g}i ")
                 lines.append(f"  streamwise phi={x['phi']:g} e={x['e']:g} H={x['H']:g}: first instability "

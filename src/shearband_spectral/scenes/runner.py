@@ -251,7 +251,7 @@ def run_scene(source, out=None, *, workers: int | None = None, overwrite: bool =
     if workers and workers > 1 and executor is None and scene.executor.kind == "serial":
         kind = "processes"
     model = dict(variant=scene.model.variant, phi_f=scene.model.phi_f, phi_c=scene.model.phi_c,
-                 effects=scene.model.effects.model_dump())
+                 effects=scene.model.effects.model_dump(), thermal_wall=scene.model.thermal_wall)
     plan = _plan(scene, model, out)   # validates analysis/parameter combinations before any write
     existed = out.exists()
     resuming = not overwrite and (out / ".progress" / "scene.sha256").exists()
