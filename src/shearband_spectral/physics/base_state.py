@@ -48,6 +48,8 @@ class USF:
         κ ∂T'/∂y + μ ∂φ'/∂y = 0: with the Dufour term the printed condition
         lets μ ∂φ'/∂y through the wall (docs/wall_modes.md); the two coincide
         when the Dufour term is off.  The cos/sin modes of L1 satisfy both.
+        (The nonlinear ``simulate`` takes its own ``thermal_wall``, default
+        "flux": with the printed wall strong bands grow a wall mode.)
 
     Attributes
     ----------

@@ -4,7 +4,8 @@ description: >
   dominant mode cross-checked against L1, critical width and onset criteria, and the
   (H, phi) growth-rate map at e = 0.6 with its neutral curve (fig1:contours_ep5 a); beyond the
   paper, which perturbation grows first when streamwise-varying ones (k_x > 0) are allowed, at the
-  fig. 1 state and at a dilute narrow channel (docs/streamwise.md).
+  fig. 1 state and at a dilute narrow channel (docs/streamwise.md). Its dilute k_x > 0 instability
+  needs the printed wall dT'/dy = 0; with zero-heat-flux walls it is gone (scene streamwise_flux_wall).
 model:
   constitutive: gdl
   variant: full
