@@ -167,15 +167,20 @@ def nearest_eig(pencil, sigma: complex, x0=None, *, tol: float = 1e-13, maxiter:
     omega = None
     for restart in range(2):
         solve = _factor(pencil, A, B, sigma, complex)
+        step = None
         for it in range(maxiter):
             y = solve(B @ x)
             new = sigma + 1.0 / np.vdot(x, y)           # Rayleigh quotient of W = (A − σB)^{-1} B
             x = y / np.linalg.norm(y)
             if omega is not None and abs(new - omega) <= tol * max(abs(new), 1e-300):
                 return new, c * x
+            change = None if omega is None else abs(new - omega)
             omega = new
-            if restart == 0 and it == 2:
+            # keep the first factorization while it contracts fast (a good predicted shift,
+            # as in a continuation); re-shift (one more LU) when it is slow
+            if restart == 0 and it >= 2 and (step is None or change > 1e-2 * step):
                 break
+            step = change
         # re-shift next to the current estimate, never exactly on it
         sigma = omega + 1e-9 * max(abs(omega), 1e-300)
     raise ArithmeticError(f"inverse iteration at sigma={sigma!r} did not converge")
