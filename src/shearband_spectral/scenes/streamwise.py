@@ -165,7 +165,14 @@ def dominant_figure(r):
         bx.set_xlabel(r"streamwise position $x$ (units of $h$)")
         bx.set_ylabel(r"wall-normal position $y$")
         w = complex(r["omega"]["re"], r["omega"]["im"])
-        bx.set_title(rf"winning mode: $\omega$ = {w.real:.3e} {w.imag:+.3e}i, $k_x$ = {r['kx']:.3g}", fontsize=9)
+        if r.get("long_wave_limit"):
+            # a stable state's supremum is the neutral long-wave density mode, approached as k_x -> 0+:
+            # there is no winner, only the least stable mode at the grid's smallest k_x
+            bx.set_title(r"least stable: the long-wave density mode ($\omega \to 0^-$ as $k_x \to 0^+$)," "\n"
+                         rf"shown at $k_x$ = {r['kx']:.2g}: $\omega$ = {w.real:.2e}", fontsize=9)
+        else:
+            bx.set_title(rf"winning mode: $\omega$ = {w.real:.3e} {w.imag:+.3e}i, $k_x$ = {r['kx']:.3g}",
+                         fontsize=9)
     fig.tight_layout()
     return fig
 
