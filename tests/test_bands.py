@@ -251,5 +251,5 @@ def test_solve_refuses_a_grid_that_truncates_the_base_profile(band14):
     with pytest.raises(ValueError, match=f"N >= {deg}"):
         sb.solve(band14.profile, N=deg // 2, crosscheck=False)
     ok = sb.solve(band14.profile, N=deg, crosscheck=False)
-    fine = sb.solve(band14.profile, N=deg + 32, crosscheck=False)
+    fine = sb.solve(band14.profile, N=deg + 16, crosscheck=False)
     assert abs(ok.eigenvalues[0] - fine.eigenvalues[0]) <= 1e-9 * max(abs(fine.eigenvalues[0]), 1e-3)

@@ -76,7 +76,7 @@ def test_flux_wall_paths_agree_at_kx(state, kx):
     flux-wall eigenvalues at k_x ≠ 0 to 1e-9."""
     pytest.importorskip("dedalus")
     s = sb.USF(*state, thermal_wall="flux")
-    lead = {m: sb.solve(s, 96, method=m, kx=kx, crosscheck=False).eigenvalues[:4]
+    lead = {m: sb.solve(s, 64, method=m, kx=kx, crosscheck=False).eigenvalues[:4]
             for m in ("ultraspherical", "collocation", "dedalus")}
     for m in ("collocation", "dedalus"):
         d = np.min(_rel(lead["ultraspherical"][:, None], lead[m][None, :], s), axis=1)

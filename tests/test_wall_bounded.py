@@ -151,3 +151,23 @@ def test_effect_switch_changes_only_its_term():
     spec = solve(off, 48)
     assert spec.crosscheck < 1e-10   # checked against L1 without μ
     assert abs(spec.leading - solve(s, 48).leading) > 1e-6
+
+
+@pytest.mark.parametrize("dense", [True, False])
+@pytest.mark.parametrize("lam", [1, 2])
+def test_multiplication_operator_is_the_chebyshev_product(dense, lam, monkeypatch):
+    """c(y)·g(y) in the C^(λ) basis equals the product computed by numpy's
+    Chebyshev multiplication and converted, for both forms of the Clenshaw
+    recurrence (dense row shifts at small size, sparse products above)."""
+    from numpy.polynomial import chebyshev as C
+    import shearband_spectral.discretization.ultraspherical as us
+    monkeypatch.setattr(us, "DENSE_CLENSHAW", 10**9 if dense else 0)
+    rng = np.random.default_rng(7)
+    M, K = 60, 17
+    c = rng.standard_normal(K + 1) / (1.0 + np.arange(K + 1)) ** 2
+    g = np.zeros(M)
+    g[: M - K] = rng.standard_normal(M - K)
+    S = us.convert(M, 0, lam)
+    got = us.multiplication(M, c, lam) @ (S @ g)
+    want = S @ C.chebmul(c, g)[:M]
+    assert np.max(np.abs(got - want)) < 1e-13 * np.max(np.abs(want))

@@ -78,6 +78,33 @@ def jacobi(M: int, lam: int) -> sp.csr_matrix:
     return sp.csr_matrix(sp.diags([sub, sup], [-1, 1], shape=(M, M)))
 
 
+DENSE_CLENSHAW = 200      # up to this size the recurrence runs on dense arrays (vectorized row shifts)
+
+
+def _multiplication_dense(M, Mp, K, a, lam):
+    """The Clenshaw recurrence of ``multiplication`` on dense arrays: X is
+    tridiagonal, so X @ B is two shifted, scaled copies of B's rows — O(Mp²)
+    per step with no sparse-matrix overhead (the sparse products cost 78 ms
+    per coefficient of degree 64 at N = 48, most of a banded state's
+    assembly).  The entries are the same sums in the same order."""
+    n = np.arange(Mp)
+    sub = (n[:-1] + 1.0) / (2.0 * (n[:-1] + lam))            # X[i+1, i]
+    sup = (n[1:] + 2.0 * lam - 1.0) / (2.0 * (n[1:] + lam))  # X[i−1, i]
+    dtype = np.result_type(a, float)
+    b1 = np.zeros((Mp, Mp), dtype=dtype)
+    b2 = np.zeros((Mp, Mp), dtype=dtype)
+    XB = np.empty_like(b1)
+    diag = np.arange(Mp)
+    for k in range(K, -1, -1):
+        XB[0] = 0.0
+        XB[1:] = sub[:, None] * b1[:-1]
+        XB[:-1] += sup[:, None] * b1[1:]
+        b = (2.0 * (k + lam) / (k + 1.0)) * XB - ((k + 2.0 * lam) / (k + 2.0)) * b2
+        b[diag, diag] += a[k]
+        b2, b1 = b1, b
+    return sp.csr_matrix(b1[:M, :M])
+
+
 def multiplication(M: int, coefficients, lam: int) -> sp.csr_matrix:
     """Multiplication by c(y) = Σ a_k T_k(2y) acting on C^(λ) coefficients
     (λ ≥ 1), M × M, exact in every row for a polynomial of degree < M.
@@ -95,6 +122,8 @@ def multiplication(M: int, coefficients, lam: int) -> sp.csr_matrix:
         return (a_T[0] * sp.identity(M, format="csr", dtype=a_T.dtype)).tocsr()
     Mp = M + K + 1
     a = convert(K + 2 * lam + 1, 0, lam)[: K + 1, : K + 1] @ a_T      # C^(λ) coefficients of c (same degree)
+    if Mp <= DENSE_CLENSHAW:
+        return _multiplication_dense(M, Mp, K, a, lam)
     X = jacobi(Mp, lam)
     I = sp.identity(Mp, format="csr", dtype=np.result_type(a, float))
     b1 = sp.csr_matrix((Mp, Mp), dtype=I.dtype)
