@@ -44,14 +44,15 @@ def row_N(state, kx_max: float) -> int:
     return int(n + n % 2)
 
 
-def point_N(state, kx_values) -> np.ndarray:
+def point_N(state, kx_values, band=None) -> np.ndarray:
     """The grid each k_x of a row gets when none is given: ``row_N`` at that
     k_x, rounded up to a multiple of 16 (a few assembled families per row).
     The critical layer thickens like k_x^{-1/3}, so the small-k_x half of a
     log-spaced row needs a far smaller grid than its largest k_x; the dense
     solve at every point costs N³, and one grid for the whole row spent most
-    of a wide channel's time on points that did not need it."""
-    b = dominant(state)
+    of a wide channel's time on points that did not need it.  ``band``: the
+    state's ``dominant`` result, when the caller has it."""
+    b = dominant(state) if band is None else band
     base = max(minimum_N(b.beta or (b.beta_range[0] if b.beta_range else 1)), 48)
     kx = np.asarray(kx_values, dtype=float)
     n = np.maximum(base, [2 * critical_layer_N(state, k) for k in kx])
@@ -66,13 +67,14 @@ def growth_row(state, kx_values, N: int | None = None, method: str = "ultraspher
     kx = np.asarray(kx_values, dtype=float)
     if np.any(kx < 0):
         raise ValueError(f"kx values must be >= 0, got {kx[kx < 0][0]!r}")
-    grid = point_N(state, kx) if N is None else np.full(kx.size, int(N))
-    grid[kx == 0] = 0
+    zero = kx == 0
+    band = dominant(state) if N is None or np.any(zero) else None     # once: the grids and the k_x = 0 entries
+    grid = point_N(state, kx, band) if N is None else np.full(kx.size, int(N))
+    grid[zero] = 0
     w = np.full(kx.size, np.nan + 0j)
     ok = np.zeros(kx.size, dtype=bool)
-    zero = kx == 0
     if np.any(zero):
-        w[zero], ok[zero] = dominant(state).omega, True
+        w[zero], ok[zero] = band.omega, True
     for n in np.unique(grid[~zero]):
         idx = np.nonzero(grid == n)[0]
         idx = idx[np.argsort(kx[idx])]

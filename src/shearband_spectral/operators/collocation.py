@@ -58,8 +58,7 @@ from numpy.polynomial import chebyshev as C
 from ..discretization.chebyshev import (barycentric_matrix, chebyshev_nodes, clenshaw_curtis_weights,
                                         interior_barycentric_weights)
 from ..equations.evaluate import linear_terms
-from .pencil import FIELDS, PencilFamily, check_N
-from .ultraspherical import wall_ratio
+from .pencil import FIELDS, PencilFamily, check_N, wall_ratio
 
 
 @lru_cache(maxsize=32)

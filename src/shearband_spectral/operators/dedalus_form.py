@@ -119,8 +119,7 @@ import scipy.sparse.linalg as spla
 from numpy.polynomial import chebyshev as C
 
 from ..equations.evaluate import linear_terms
-from .ultraspherical import wall_ratio
-from .pencil import FIELDS, check_kx, check_N
+from .pencil import FIELDS, check_kx, check_N, wall_ratio
 
 INSTALL_HINT = "Dedalus is not installed; run `bash scripts/setup.sh` (builds dedalus==3.0.5 with CC=mpicc)"
 DEDALUS_LOG_LEVEL = logging.WARNING

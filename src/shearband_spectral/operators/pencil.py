@@ -38,6 +38,19 @@ def check_kx(kx) -> float:
     return float(arr)
 
 
+
+def wall_ratio(state) -> float:
+    """r of the thermal wall ∂T'/∂y + r ∂φ'/∂y = 0 (0: eq. BCsPerturbed as
+    printed); the zero-flux wall is defined for the USF only."""
+    wall = getattr(state, "thermal_wall", "neumann")
+    if wall == "neumann":
+        return 0.0
+    if hasattr(state, "base_symbol_values"):      # a non-uniform base state (ChannelProfile)
+        raise ValueError(f"thermal_wall={wall!r} is implemented for the USF only (a non-uniform base state's "
+                         "linearized wall flux has base-gradient terms)")
+    return float(state.wall_flux_ratio)
+
+
 @dataclass
 class Pencil:
     method: str

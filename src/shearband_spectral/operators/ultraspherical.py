@@ -43,7 +43,7 @@ from numpy.polynomial import chebyshev as C
 
 from ..discretization import ultraspherical as us
 from ..equations.evaluate import linear_terms
-from .pencil import FIELDS, PencilFamily, check_N
+from .pencil import FIELDS, PencilFamily, check_N, wall_ratio
 
 BC_ORDER = {"u": 0, "v": 0, "T": 1}          # Dirichlet, Dirichlet, Neumann
 LEVEL = {"phi": 1, "u": 2, "v": 2, "T": 2}   # basis C^(K) of each equation
@@ -209,18 +209,6 @@ def ultraspherical_family(state, N: int, streamwise: bool) -> PencilFamily:
     return PencilFamily("ultraspherical", N, parts, B, sizes, evaluate, streamwise=streamwise,
                         field_scale=_field_scale(state), _coefficients=coefficients,
                         phase=_centro_phase(sizes) if streamwise and _uniform(state) else None)
-
-
-def wall_ratio(state) -> float:
-    """r of the thermal wall ∂T'/∂y + r ∂φ'/∂y = 0 (0: eq. BCsPerturbed as
-    printed); the zero-flux wall is defined for the USF only."""
-    wall = getattr(state, "thermal_wall", "neumann")
-    if wall == "neumann":
-        return 0.0
-    if not _uniform(state):
-        raise ValueError(f"thermal_wall={wall!r} is implemented for the USF only (a non-uniform base state's "
-                         "linearized wall flux has base-gradient terms)")
-    return float(state.wall_flux_ratio)
 
 
 def _cross_part(op, rows, cross, sizes):

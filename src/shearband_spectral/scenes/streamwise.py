@@ -256,13 +256,12 @@ def _write_map(stem, res, formats):
         if res["type"] == "winner":
             cols.update(kind=np.array(res["kind"], dtype=object).ravel(), kx_star=np.array(res["kx_star"]).ravel(),
                         banding_growth_rate=np.array(res["banding"]).ravel())
-            status = status_columns([{"method": res["method"], "N": int(n), "crosscheck_ok": bool(c)} for n, c in
-                                     zip(np.array(res["N"]).ravel(), np.array(res["checked"]).ravel())])
+            checked = np.array(res["checked"]).ravel()
         else:
-            cols["resolved"] = np.array(res["resolved"]).ravel()
-            # one row per point: its own grid and check (a point without a resolved mode is not verified)
-            status = status_columns([{"method": res["method"], "N": int(n), "crosscheck_ok": bool(r)} for n, r in
-                                     zip(np.array(res["N"]).ravel(), cols["resolved"])])
+            checked = cols["resolved"] = np.array(res["resolved"]).ravel()
+        # one row per point: its own grid and check (a growth point without a resolved mode is not verified)
+        status = status_columns([{"method": res["method"], "N": int(n), "crosscheck_ok": bool(c)} for n, c in
+                                 zip(np.array(res["N"]).ravel(), checked)])
         files.append(write_csv(f"{stem}.csv", {**cols, **status}))
     if "png" in formats:
         files.append(save_figure(map_figure(res), f"{stem}.png"))

@@ -75,6 +75,18 @@ def dy_values(values: np.ndarray, M: int, scale: float = 1.0) -> np.ndarray:
     return coefficients_to_values(derivative_matrix(M) @ values_to_coefficients(np.asarray(values)), M) / scale
 
 
+def domain_violation(phi, T, phi_c: float) -> str | None:
+    """None when density and temperature samples lie in the model's domain
+    (0 < φ < φ_c, T > 0), else what is violated."""
+    if not (np.all(np.isfinite(phi)) and np.all(np.isfinite(T))):
+        return "non-finite density or temperature"
+    if phi.min() <= 0 or phi.max() >= phi_c:
+        return f"the density leaves (0, phi_c = {phi_c:g}): min phi = {phi.min():.6g}, max phi = {phi.max():.6g}"
+    if T.min() <= 0:
+        return f"the temperature becomes non-positive: min T = {T.min():.6g}"
+    return None
+
+
 @lru_cache(maxsize=8)
 def _grid(N: int, oversample: int):
     """Everything about the grids that does not depend on the state."""
@@ -241,15 +253,7 @@ class BandProblem:
         """None inside the model's domain (0 < φ < φ_c, T > 0 on the fine
         grid), else what is violated."""
         q = self.fine_fields(np.real(z))
-        phi, T = q["phi"], q["T"]
-        if not (np.all(np.isfinite(phi)) and np.all(np.isfinite(T))):
-            return "non-finite density or temperature"
-        if phi.min() <= 0 or phi.max() >= self.model.phi_c:
-            return (f"the density leaves (0, phi_c = {self.model.phi_c:g}): min phi = {phi.min():.6g}, "
-                    f"max phi = {phi.max():.6g}")
-        if T.min() <= 0:
-            return f"the temperature becomes non-positive: min T = {T.min():.6g}"
-        return None
+        return domain_violation(q["phi"], q["T"], self.model.phi_c)
 
     def jacobian(self, z, profile: ChannelProfile | None = None) -> np.ndarray:
         """∂residual/∂z from ``linear_terms`` about the iterate (k_x = 0)."""

@@ -45,7 +45,7 @@ from ...equations.evaluate import linear_terms
 from ...equations.nonlinear import compiled_terms, point_values, right_hand_side
 from ...physics.base_state import USF
 from .closures import locked_model
-from .discrete import OVERSAMPLE, derivative_matrix, dy_values
+from .discrete import OVERSAMPLE, derivative_matrix, domain_violation, dy_values
 
 ROWS = ("u", "v", "T")              # balances collocated (continuity holds identically with v = 0)
 COLS = ("phi", "u", "T")
@@ -260,15 +260,10 @@ class SplitProblem:
         if np.any(L < MIN_LENGTH):
             return f"a subdomain shrank below {MIN_LENGTH:g} (lengths {np.round(L, 6).tolist()})"
         V = self.g["Vf"]
-        for k, p in enumerate(parts):
-            phi, T = V @ p["phi"], V @ p["T"]
-            if not (np.all(np.isfinite(phi)) and np.all(np.isfinite(T))):
-                return "non-finite density or temperature"
-            if phi.min() <= 0 or phi.max() >= self.model.phi_c:
-                return (f"the density leaves (0, phi_c = {self.model.phi_c:g}): min phi = {phi.min():.6g}, "
-                        f"max phi = {phi.max():.6g}")
-            if T.min() <= 0:
-                return f"the temperature becomes non-positive: min T = {T.min():.6g}"
+        for p in parts:
+            problem = domain_violation(V @ p["phi"], V @ p["T"], self.model.phi_c)
+            if problem:
+                return problem
         return None
 
     # ---- Jacobian --------------------------------------------------------------------------

@@ -112,11 +112,10 @@ from ..._validation import positive_int, real_array
 from ...discretization.chebyshev import (barycentric_matrix, chebyshev_nodes, clenshaw_curtis_weights,
                                          differentiation_matrices, interior_barycentric_weights)
 from ...equations.nonlinear import right_hand_side
-from ...physics.base_state import USF
+from ...physics.base_state import THERMAL_WALLS, USF, check_thermal_wall
 from .closure import closure_model
 
 DEFAULT_THERMAL_WALL = "flux"
-THERMAL_WALLS = ("neumann", "flux")
 FIELD_NAMES = ("phi", "u", "v", "T")
 JAC_STEP = 1e-6
 
@@ -152,9 +151,7 @@ class ChannelModel:
         if not 0 <= smoothing < 0.5 * min(state.model.phi_f, state.model.phi_c - state.model.phi_f):
             raise ValueError(f"phi_f_smoothing must be in [0, min(phi_f, phi_c - phi_f)/2), got {smoothing!r}")
         self.smoothing = smoothing
-        if thermal_wall not in THERMAL_WALLS:
-            raise ValueError(f"thermal_wall must be one of {THERMAL_WALLS}, got {thermal_wall!r}")
-        self.thermal_wall = thermal_wall
+        self.thermal_wall = check_thermal_wall(thermal_wall)
         self.model = closure_model(state.model, smoothing)
         self.effects = state.effects
         self.phi0, self.T0, self.e, self.H = float(state.phi), float(state.T0), float(state.e), float(state.H)
