@@ -223,6 +223,12 @@ def _parameter_name(i: int, sig) -> str:
     return f"c{i}_{name}_{field}_in_{eq}_k{b}z{bz}y{n}"
 
 
+NCC_ROUNDOFF = 4 * np.finfo(float).eps     # see ``DedalusForm.set_state``
+# below this size a k-mode solve that ARPACK does not converge in max(60, n/4) restarts is done whole,
+# as in ``solvers.eig.sparse_eigs``
+DENSE_FALLBACK = 2000
+
+
 class DedalusForm:
     """The Dedalus EVP for one N, one k_x structure and one set of terms (see
     module doc)."""
@@ -366,7 +372,17 @@ class DedalusForm:
         if values == self.values and hasattr(self.subproblem, "L_min"):
             return
         for sig, value in zip(self.signatures, values):
-            self.params[sig]["g"] = np.asarray(value) if isinstance(value, tuple) else value
+            fld = self.params[sig]
+            fld["g"] = np.asarray(value) if isinstance(value, tuple) else value
+            if isinstance(value, tuple):
+                # the transform leaves round-off in every Chebyshev coefficient of a profile (of
+                # u0 = y, exactly linear, all N + 1); with ncc_cutoff = 0 Dedalus then builds a
+                # product matrix for each (O(N²) sparse work: 20 s of a 40 s solve at N = 96).
+                # Coefficients at the transform's round-off relative to the profile's largest add
+                # nothing a double can hold to the term: they are zeroed, the rest kept exactly
+                c = fld["c"]
+                c[np.abs(c) <= NCC_ROUNDOFF * np.max(np.abs(c))] = 0.0
+                fld["c"] = c
         if self.flux_wall:
             self.wall_ratio["g"] = ratio
         for key, v in wall.items():
@@ -438,9 +454,17 @@ class DedalusForm:
         Bc = B.astype(dtype).tocsr()
         W = spla.LinearOperator((n, n), matvec=lambda x: lu.solve(Bc @ x), dtype=dtype)
         v0 = np.cos(np.arange(n) + 1.0).astype(dtype)        # reproducible ARPACK start
+        small = n <= DENSE_FALLBACK
         try:
-            nu, V = spla.eigs(W, k=k, which="LM", v0=v0)
-        except spla.ArpackNoConvergence:     # a cluster of nearly equal |ν|: a larger Krylov space
+            nu, V = spla.eigs(W, k=k, which="LM", v0=v0, maxiter=max(60, n // 4) if small else None)
+        except spla.ArpackNoConvergence:
+            if small:
+                # a cluster of nearly equal |ν|: the whole spectrum costs less than ARPACK's restarts
+                # (measured: 7e4 solves, 27 s, at size 260), and its k nearest σ are the answer
+                lam, Z = self.eigs_dense(sigma)
+                pick = np.argsort(np.abs(lam - sigma), kind="stable")[:k]
+                return lam[pick], Z[:, pick]
+            # a larger Krylov space separates the cluster
             nu, V = spla.eigs(W, k=k, which="LM", v0=v0, ncv=min(n - 1, max(4 * k + 1, 60)), maxiter=50 * n)
         ok = np.abs(nu) > 0
         return sigma + 1.0 / nu[ok], self.subproblem.pre_right @ (c[:, None] * V[:, ok])
