@@ -154,7 +154,10 @@ def neutral_curve(plane: str, fixed: dict, *, num: int = 120, param_range=None, 
             Hc = critical_width(base["phi"], base["e"], model, effects)
             roots = [Hc] if np.isfinite(Hc) and v_lo <= Hc <= v_hi and Hc > 0 else []
         elif method == "closed-form":
-            roots = _roots(_closed_function(var, base, model, effects), grid, xtol)
+            # H_c broadcasts: the whole bracketing grid in one evaluation, brentq on scalars
+            Hc = critical_width(base["phi"], grid, model, effects)
+            gv = np.where(np.isfinite(Hc), np.minimum(Hc, 1e300), 1e300) - base["H"]
+            roots = _roots(_closed_function(var, base, model, effects), grid, xtol, gv)
         else:
             f = lambda x, base=base: _growth({**base, var: x}, model, effects)
             gv = None
