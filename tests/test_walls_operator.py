@@ -101,7 +101,7 @@ def test_boundary_rows_are_the_jacobian_of_the_nonlinear_wall_conditions(couette
 def test_three_paths_agree_about_the_couette_state(couette, kx):
     pytest.importorskip("dedalus")
     base = couette["sink"]
-    lead = {m: sb.solve(base, 48, method=m, kx=kx, crosscheck=False, resolution_tol=1e-10).eigenvalues
+    lead = {m: sb.solve(base, 32, method=m, kx=kx, crosscheck=False, resolution_tol=1e-10).eigenvalues
             for m in ("ultraspherical", "collocation", "dedalus")}
     ref = lead["ultraspherical"][:6]
     for m in ("collocation", "dedalus"):
