@@ -88,7 +88,11 @@ Precision settings.  Dedalus drops NCC expansions whose amplitude is below
 ``ncc_cutoff`` (default 1e-6, absolute) and matrix entries below
 ``entry_cutoff`` (1e-12, absolute).  A diffusive coefficient × H^-2 is ~1e-7
 at H = 1000, so the defaults silently delete the viscous terms of wide
-channels; both cutoffs are set to 0 here.
+channels; both cutoffs are set to 0 here.  Instead each profile's own
+transform round-off (coefficients below 4 eps of its largest) is zeroed before
+Dedalus sees it: a relative cut at the precision the profile has anyway, where
+the absolute default cut physics (with 0, every round-off mode got a product
+matrix, O(N²) sparse work: 20 of 40 s at N = 96).
 
 Reuse.  A ``DedalusForm`` (problem + solver) is built once per (N, names of
 the active terms) and cached; a new state only sets the parameter fields and
