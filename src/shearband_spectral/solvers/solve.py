@@ -111,6 +111,10 @@ def _uniform(state) -> bool:
     return isinstance(state, USF)
 
 
+# the largest dense (collocation) pencil whose k-mode eigenvalues are taken from its whole spectrum
+DENSE_REFERENCE_MAX = 1500
+
+
 def _eigs(method, state, N, k, sigma, kx, kz=0.0, vectors=True):
     """(modes, eigenvalues, eigenvectors) of one discretization (eigenvectors
     None when not ``vectors``: the check grid and the reference need only the
@@ -124,11 +128,11 @@ def _eigs(method, state, N, k, sigma, kx, kz=0.0, vectors=True):
     pencil = family(method, state, N, streamwise=(kx != 0), spanwise=(kz != 0)).pencil(kx, kz)
     if k is None and not vectors:
         return pencil, dense_eigvals(pencil, sigma), None
-    if not pencil.sparse and not vectors and k is not None:
-        # a dense pencil (collocation) factorized for ARPACK costs as much as its whole spectrum, and
-        # ARPACK then needs thousands of dense solves for tens of modes (measured: 2.7 s against 1.7 s
-        # at size 972, 7.7 s against 4.7 s at 1460): the k eigenvalues nearest σ, as ARPACK's LM of
-        # 1/(ω − σ) would give, taken from the whole spectrum
+    if not pencil.sparse and not vectors and k is not None and pencil.size <= DENSE_REFERENCE_MAX:
+        # a dense pencil (collocation) of moderate size: ARPACK needs thousands of dense solves for tens
+        # of modes (measured: 2.7 s against 1.7 s for the whole spectrum at size 972, 7.7 s against
+        # 4.7 s at 1460); the k eigenvalues nearest σ, as ARPACK's LM of 1/(ω − σ) would give, taken
+        # from the whole spectrum.  Larger ones stay with ARPACK (the O(n³) whole spectrum: 20 s at 2350)
         lam = dense_eigvals(pencil, sigma)
         return pencil, lam[np.argsort(np.abs(lam - sigma), kind="stable")[:k]], None
     lam, Z = dense_eigs(pencil, sigma) if k is None else sparse_eigs(pencil, k, sigma)
