@@ -3,7 +3,7 @@
 kinetic theory against particles (LAMMPS, shearband_spectral.analysis.dem).
 
 usage: PYTHONPATH=$PWD/src OMP_NUM_THREADS=1 .venv/bin/python scripts/dem_report.py [--cache DIR]
-       [--workers N] [--only contact,eos,convergence,grid,onset,bench] [--write-only]
+       [--workers N] [--only contact,eos,convergence,grid,onset,band,bench] [--write-only]
 
 Every particle run keeps its work directory under --cache (default
 /tmp/shearband-dem-report): a rerun reuses finished runs and resumes
@@ -51,6 +51,8 @@ SPHERE_CLOSURES = ("gdl-spheres", "gd99-spheres", "lun-spheres")
 # L = 23 lies between our 2 H_c and the paper's printed 2 x 10.446 = 20.9.
 ONSET = {(0.6, 0.4): ((8.0, 300.0), (19.0, 800.0), (40.0, 1000.0)), (0.6, 0.6): ((12.0, 300.0), (30.0, 1000.0)),
          (0.5, 0.6): ((15.0, 300.0), (23.0, 1000.0), (38.0, 1000.0))}
+# (phi, e): (box height L, run length in strain) of the boxes started in the theory's band (L > 2 H_c)
+BAND = {(0.6, 0.4): ((20.0, 800.0),), (0.6, 0.6): ((25.5, 400.0),), (0.5, 0.6): ((32.0, 1000.0), (44.0, 1500.0))}
 BENCH = ((2, 256), (2, 1024), (2, 4096), (3, 256), (3, 1000), (3, 4000))
 
 
@@ -85,6 +87,17 @@ def _onset(kw):
     s = r.series
     out["T_mean"] = float(s.T.where(s.strain > 50).mean())
     out["lammps_seconds"] = s.attrs.get("lammps_seconds")
+    return out
+
+
+def _band(kw):
+    t0 = time.time()
+    r = sb.dem_band(**kw)
+    out = r.to_dict()
+    out["wall"] = time.time() - t0
+    from shearband_spectral.analysis.dem.onset import coarse_profile
+    out["profile"] = coarse_profile(r.profiles)
+    out["lammps_seconds"] = r.series.attrs.get("lammps_seconds")
     return out
 
 
@@ -183,6 +196,12 @@ def onset_study(workers):
     return pmap(_onset, jobs, workers)
 
 
+def band_study(workers):
+    jobs = [dict(phi=phi, e=e, L=L, d=2, strain=strain, progress=False, workdir=str(CACHE / f"band_{phi}_{e}_L{L}"))
+            for (phi, e), boxes in BAND.items() for L, strain in boxes]
+    return pmap(_band, jobs, workers)
+
+
 def bench_study():
     out = []
     for d, N in BENCH:
@@ -199,7 +218,7 @@ def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--cache", default=str(CACHE))
     ap.add_argument("--workers", type=int, default=1)
-    ap.add_argument("--only", default="contact,eos,convergence,grid,onset,bench")
+    ap.add_argument("--only", default="contact,eos,convergence,grid,onset,band,bench")
     ap.add_argument("--write-only", action="store_true")
     ap.add_argument("--data", default=str(DATA), help="the numbers' JSON (default docs/dem_data.json)")
     a = ap.parse_args()
@@ -209,13 +228,17 @@ def main():
     if not a.write_only:
         studies = {"contact": contact_study, "eos": lambda: eos_study(a.workers),
                    "convergence": lambda: convergence_study(a.workers), "grid": lambda: grid_study(a.workers),
-                   "onset": lambda: onset_study(a.workers), "bench": bench_study}
+                   "onset": lambda: onset_study(a.workers), "band": lambda: band_study(a.workers),
+                   "bench": bench_study}
         for name in a.only.split(","):
             t0 = time.time()
             print(f"[dem_report] {name} ...", flush=True)
             data[name] = studies[name]()
             data.setdefault("wall", {})[name] = time.time() - t0
-            data["lammps"] = sb.analysis.dem.lammps.describe(sb.analysis.dem.locate_lammps())["version"]
+            # the release each study ran with (the page's intro names the first one's)
+            version = sb.analysis.dem.lammps.describe(sb.analysis.dem.locate_lammps())["version"]
+            data.setdefault("lammps", version)
+            data.setdefault("lammps_by_study", {})[name] = version
             from shearband_spectral._io import write_json
             write_json(DATA, data)
             print(f"[dem_report] {name}: {time.time() - t0:.0f} s", flush=True)

@@ -7,7 +7,8 @@ PROSE["intro"] = r"""# The kinetic theory against particles
 Every number this package prints rests on a Navier–Stokes-level kinetic theory. This record measures
 how far that theory is from particles: smooth inelastic disks (d = 2) and spheres (d = 3) simulated
 with LAMMPS ({lammps}) under Lees–Edwards simple shear, through `shearband_spectral.analysis.dem`
-(`sb.dem_usf`, `sb.dem_onset`, `sb.dem_equilibrium`; the scene analyses `dem_usf` and `dem_onset`).
+(`sb.dem_usf`, `sb.dem_onset`, `sb.dem_band`, `sb.dem_equilibrium`; the scene analyses `dem_usf`,
+`dem_onset` and `dem_band`).
 Regenerate it with `scripts/dem_report.py` (about an hour of one core; section *Reproduce*).
 
 **The engine.** Diameter d = 1, mass m = 1, shear rate γ̇ = 1, so time is strain and T, p, τ are in the
@@ -106,8 +107,48 @@ column "L1: A1 at the end" is the seed evolved by L1 (all four modes, linear) to
 
 """
 
-PROSE["bands"] = r"""Not done. The comparison of a saturated particle band with the steady banded state of the same
-(φ, e, L) needs bands in the particle boxes.
+PROSE["bands"] = r"""No particle box banded from the USF (section 5), so this test starts from the band. The steady band
+of the channel with the paper's walls (no slip, zero heat flux; `band_branch` from H_c, split where it
+crosses φ_f) is also a steady state of the periodic box of height L = 2H: at its walls φ' = T' = 0 (a
+uniform p and a zero heat flux are two independent linear conditions on (φ', T'); tested to the
+Newton tolerance), so the band and its mirror image are one period, u odd about its wall value and
+the mean shear rate 1 (`sb.dem_band`, `analysis.dem.band.periodic_band`). Each square box starts in
+that state: the sites of a dense triangular lattice thinned to the band's φ(y) (the count exact to one
+particle row by row; no overlaps), velocities the band's u(y) plus Gaussian noise at its T(y). The
+theory is the band at the particle count's own mean φ (within 1e-3 of the asked one). Contacts are
+2e4 stiff relative to the band's hottest T (the cold dense part is harder still). The binned profiles,
+each shifted by its n = 1 phase (the band may drift along y), are averaged over the last half of the
+run. Verdict: **dissolved** (late A1 at most 3 × the noise level), **decaying** or **growing** (ln A1
+still trends over the late half by more than 3σ), else **held** (at least half the band's A1) or
+**weakened**. These runs used LAMMPS {band_lammps} (the apt build that `scripts/setup.sh` installs).
+
+"""
+
+PROSE["bands_after"] = r"""
+**Verdict: the particles do not hold the theory's band.** In all four boxes (L/2H_c = 1.26–1.75, at
+three (φ, e)) the band started from the theory's profile spreads out: it dissolves into the thermal
+noise within about 100 strains at L = 20 and 25.5 and within about 800 at L = 32; at L = 44 its
+amplitude falls from 0.52 to 0.06 over 1500 strains and still decays (−1.4e-3 per strain over the
+late half). The larger the box, the slower (presumably because the density has to spread over L). In
+the theory these bands are stable at k_x = 0 to every perturbation of the channel (the parity of the
+real eigenvalues along the branch, `band_branch`), and the
+square box, whose smallest streamwise wavenumber is 2π/L (k_x h = π in the channel's units), shuts out
+the long-wave travelling modes (k_x h ≲ 0.1) that destabilise them there. What the box allows and
+the channel does not are perturbations odd about the band's walls; the neutral one, a translation of
+the band along y, is seen (at L = 44 the band's position wanders by 12 diameters over the run); the others
+were not computed.
+
+What the particles do at once (the open squares: strains 2–12, after the start's velocities have
+relaxed, while the density is still the band's): the dilute, fast-sheared part is 29–39 % colder
+than the band (T = 0.8–1.35 against 1.2–2.2) and the dense, slowly sheared part warmer (0.09–0.13
+against 0.014–0.09). That is the USF's disagreement of section 4 again (the theory's T is 4–63 %
+above the particles', most at low density and strong inelasticity), now in the hot part, and the
+dense part's temperature is set by collisions at φ ≈ 0.75–0.8, near the disks' freezing point, where
+the closure's χ and its f_i are least reliable. A colder dilute part carries less pressure and a
+warmer dense part more, and the pressure balance that holds the band in the theory (uniform p with
+p = f1(φ)T) is lost: the dense part expands. So the two particle tests agree with each other — no
+bands grow from the USF (section 5) and the theory's bands do not survive (here) at the same (φ, e)
+and comparable L/2H_c — and both point to the closure's temperature, not to the stability analysis.
 
 """
 
@@ -174,13 +215,6 @@ long way. The box at L = 23 lies between our 2H_c(0.5, 0.6) = 25.08 and the pape
 show none at L = 38 either, this does not discriminate between the two values. The test measures only
 the y profile: whether streamwise-varying structure (the k_x ≠ 0 modes, which in wide channels grow
 faster than banding, docs/streamwise.md) formed in these square boxes was not examined.
-
-"""
-
-PROSE["bands"] = r"""Not done, for a reason the onset test gives: no particle box banded (section 5), so there is no
-saturated particle band to compare with the steady banded state of the same (φ, e, L), and periodic
-boundaries were not added to the steady band solver. Larger boxes (L ≫ 2H_c, N ≳ 10⁴ disks, 10⁴
-strains: tens of hours here) or a lower e are where particle bands should be looked for next.
 
 """
 

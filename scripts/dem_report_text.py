@@ -109,6 +109,19 @@ def onset_section(onset):
     return s
 
 
+def band_section(band):
+    s = head(["(φ, e)", "2H_c", "L", "L/2H_c", "N", "strain", "band A1", "late A1", "noise A1",
+              "late trend of ln A1 (per strain)", "band φ max / min", "particles φ max / min", "verdict"])
+    for r in band:
+        d = r["differences"]
+        s += row([f"({r['phi']:.4g}, {r['e']:g})", f"{2 * r['H_c']:.2f}", f"{r['L']:.3g}", f"{r['L_over_2Hc']:.2f}",
+                  r["settings"]["box"]["N"], f"{r['settings']['strain']:g}", f"{r['amplitude_theory']:.3f}",
+                  f"{r['late_amplitude']:.3f}", f"{r['noise_floor']:.3f}", pm(r["trend"], r["trend_err"], 2),
+                  f"{d['phi_max'][1]:.3f} / {d['phi_min'][1]:.3f}", f"{d['phi_max'][0]:.3f} / {d['phi_min'][0]:.3f}",
+                  f"**{r['verdict']}**"])
+    return s
+
+
 def bench_section(data):
     s = head(["d", "N", "µs per particle-step", "particle-steps per second"])
     for r in data["bench"]:
@@ -127,6 +140,10 @@ def bench_section(data):
         eT, ef = r["T_err"] / r["T"], r["friction_err"] / r["friction"]
         s += row([lab, f"{sec:.0f}", f"{100 * eT:.2f} %", f"{100 * ef:.2f} %", f"{sec * (eT / 0.01) ** 2:.0f}",
                   f"{sec * (ef / 0.01) ** 2:.0f}"])
+    if "band" in data:
+        tot = sum(r["lammps_seconds"] or 0 for r in data["band"])
+        s += (f"\nThe band test: {len(data['band'])} boxes, {tot / 60:.0f} LAMMPS minutes in all "
+              f"(largest: {max(r['settings']['box']['N'] for r in data['band'])} disks).\n")
     if "onset" in data:
         tot = sum(r["lammps_seconds"] or 0 for r in data["onset"])
         s += (f"\nThe onset test: {len(data['onset'])} boxes, {tot / 60:.0f} LAMMPS minutes in all "
@@ -158,7 +175,12 @@ def page(data) -> str:
                   "\n", PROSE.get("onset_after", ""), "\n"]
         parts += [f"![growth {j}](figures/dem_onset_growth_{j}.png)\n\n![profiles {j}](figures/dem_onset_profiles_{j}.png)\n\n"
                   for j in range(n)]
-    parts += ["## 6. The bands themselves\n\n", PROSE["bands"]]
+    parts += ["## 6. The bands themselves\n\n",
+              PROSE["bands"].replace("{band_lammps}", data.get("lammps_by_study", {}).get("band", data.get("lammps", "?")))]
+    if "band" in data:
+        parts += [band_section(data["band"]), "\n", PROSE.get("bands_after", ""),
+                  "\n![band amplitude](figures/dem_band_amplitude.png)\n\n"]
+        parts += [f"![band profiles {j}](figures/dem_band_profiles_{j}.png)\n\n" for j in range(len(data["band"]))]
     if "bench" in data:
         parts += ["## 7. Cost\n\n", PROSE["bench"], bench_section(data), "\n", PROSE.get("bench_after", "")]
     parts += ["## Reproduce\n\n", PROSE["reproduce"]]

@@ -6,7 +6,7 @@ from pathlib import Path
 import numpy as np
 
 from shearband_spectral._io import atomic_write_text, save_figure
-from shearband_spectral.scenes.dem_plots import (closure_comparison_figure, onset_growth_figure, onset_profile_figure,
+from shearband_spectral.scenes.dem_plots import (band_amplitude_figure, band_profile_figure, closure_comparison_figure, onset_growth_figure, onset_profile_figure,
                                                  usf_series_figure)
 from shearband_spectral.scenes.plot_common import plt_
 
@@ -157,4 +157,8 @@ def write(data, root: Path):
         for j, rows in enumerate(groups.values()):
             save_figure(onset_growth_figure(rows), figs / f"dem_onset_growth_{j}.png")
             save_figure(onset_profile_figure(rows), figs / f"dem_onset_profiles_{j}.png")
+    if "band" in data:
+        save_figure(band_amplitude_figure(data["band"]), figs / "dem_band_amplitude.png")
+        for j, r in enumerate(data["band"]):
+            save_figure(band_profile_figure(r), figs / f"dem_band_profiles_{j}.png")
     atomic_write_text(root / "docs" / "dem.md", TEXT.page(data))

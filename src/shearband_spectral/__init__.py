@@ -4,7 +4,7 @@ Linear stability of the uniform shear flow of inelastic hard disks and spheres
 (Shukla, Biswas & Gupta, for disks with the Garzó–Dufty–Lutsko closure), for
 any Navier–Stokes-level closure (``closure``, ``closures``, ``custom_closure``).
 Dedalus is optional at import time; it is only loaded by the Dedalus solver
-paths.  LAMMPS (the particle simulations, ``dem_usf``, ``dem_onset``) is
+paths.  LAMMPS (the particle simulations, ``dem_usf``, ``dem_onset``, ``dem_band``) is
 looked for only when a particle simulation runs.
 """
 __version__ = "0.1.0"
@@ -41,8 +41,8 @@ from .physics.walls import Walls, idealized, johnson_jackson
 from .analysis.couette import couette_state, CouetteProfile, CouetteError, energy_budget
 from .analysis import wall_stability       # critical width, onset density and maps with real walls
 from .analysis.wall_stability import balanced_restitution
-from .analysis.dem import (dem_usf, dem_onset, dem_equilibrium, DemUSF, DemOnset, ContactModel, LammpsError,
-                           LammpsNotFound, DEMInterrupted)
+from .analysis.dem import (dem_usf, dem_onset, dem_band, dem_equilibrium, DemUSF, DemOnset, DemBand, ContactModel,
+                           LammpsError, LammpsNotFound, DEMInterrupted)
 
 
 def run_scene(source, out=None, *, workers: int | None = None, overwrite: bool = False, quiet: bool = True,
@@ -96,6 +96,6 @@ __all__ = [
     "classify_wavevector", "mode_slices", "WavevectorDominant", "spanwise_matrix", "spanwise_eigenvalues",
     "Walls", "idealized", "johnson_jackson", "couette_state", "CouetteProfile", "CouetteError",
     "energy_budget", "balanced_restitution",
-    "dem_usf", "dem_onset", "dem_equilibrium", "DemUSF", "DemOnset", "ContactModel", "LammpsError", "LammpsNotFound",
+    "dem_usf", "dem_onset", "dem_band", "dem_equilibrium", "DemUSF", "DemOnset", "DemBand", "ContactModel", "LammpsError", "LammpsNotFound",
     "DEMInterrupted",
 ]

@@ -1,7 +1,8 @@
 """Scene analyses with particles (LAMMPS): ``dem_usf`` (the USF measured at
 every (φ, e) against the scene's closure, disks or spheres by its d) and
 ``dem_onset`` (does a periodic shear box of height L band, against the
-theory's L > 2 H_c).  The science is ``analysis.dem`` (docs/dem.md).
+theory's L > 2 H_c) and ``dem_band`` (a box started in the theory's steady
+band: does it hold, its late profiles against the band's).  The science is ``analysis.dem`` (docs/dem.md).
 
 Each task runs its LAMMPS simulation in a work directory inside the output
 directory (``.NN_dem_usf/<key>``): an interrupted scene resumes the particle
@@ -15,7 +16,8 @@ import shutil
 
 import numpy as np
 
-from .dem_plots import closure_comparison_figure, onset_growth_figure, onset_profile_figure, usf_series_figure
+from .dem_plots import (band_amplitude_figure, band_profile_figure, closure_comparison_figure, onset_growth_figure,
+                        onset_profile_figure, usf_series_figure)
 from .outputs import save_figure, write_csv
 from .plot_common import status_columns
 
@@ -75,7 +77,19 @@ def onset_task(model, phi, e, L, options, workdir):
     return out
 
 
-TASKS = {"dem_usf_task": usf_task, "dem_onset_task": onset_task}
+def band_task(model, phi, e, L, options, workdir):
+    from ..analysis.dem import dem_band
+    m = _closure(model)
+    r = dem_band(phi, e, L, m.d, model=m, workdir=workdir, progress=False, **options)
+    out = r.to_dict()
+    from ..analysis.dem.onset import coarse_profile
+    out["profile"] = coarse_profile(r.profiles)
+    out.update(_status(out, r.settings["box"]["N"], ""))
+    _clean(workdir)
+    return out
+
+
+TASKS = {"dem_usf_task": usf_task, "dem_onset_task": onset_task, "dem_band_task": band_task}
 
 
 def plan(kind, o, params, model, points, out):
@@ -96,12 +110,19 @@ def plan(kind, o, params, model, points, out):
             from ..analysis.critical import critical_width
             Hc = float(critical_width(p, e, _closure(model)))
             heights = o.L if o.L is not None else [2 * Hc * m for m in o.L_over_2Hc]
-            opts = {"amplitude": o.amplitude, "strain": o.strain, "aspect": o.aspect, "stiffness": o.stiffness,
-                    "seed": o.seed}
+            opts = {"strain": o.strain, "aspect": o.aspect, "stiffness": o.stiffness, "seed": o.seed}
+            if kind == "dem_onset":
+                opts["amplitude"] = o.amplitude
+            else:
+                opts["late"] = o.late
+                for L in heights:       # refuse before any particle runs: a band needs L > 2 H_c
+                    if not L > 2 * Hc:
+                        raise ValueError(f"dem_band: L={L:g} is not allowed at phi={p:g}, e={e:g}: a periodic box "
+                                         f"has a band only for L > 2 H_c = {2 * Hc:.6g}")
             for i, L in enumerate(heights):
-                key = f"o{j:03d}-{i:03d}"
-                jobs.append((key, ("dem_onset_task", dict(model=model, phi=p, e=e, L=float(L), options=opts,
-                                                          workdir=str(out / key)))))
+                key = f"{'o' if kind == 'dem_onset' else 'b'}{j:03d}-{i:03d}"
+                jobs.append((key, (f"{kind}_task", dict(model=model, phi=p, e=e, L=float(L), options=opts,
+                                                        workdir=str(out / key)))))
     return jobs
 
 
@@ -148,4 +169,22 @@ def _write_onset(stem, res, formats):
     return files
 
 
-WRITERS = {"dem_usf": _write_usf, "dem_onset": _write_onset}
+def _write_band(stem, res, formats):
+    files = []
+    if "csv" in formats and res:
+        keys = ("phi", "e", "L", "H_c", "L_over_2Hc", "amplitude_theory", "late_amplitude", "noise_floor")
+        cols = {k: np.array([r[k] for r in res], float) for k in keys}
+        cols["verdict"] = np.array([r["verdict"] for r in res], dtype=object)
+        for q in ("phi", "u_dev", "T"):
+            cols[f"max_abs_difference_{q}"] = np.array([r["differences"][q] for r in res], float)
+        cols["phi_max_particles"] = np.array([r["differences"]["phi_max"][0] for r in res], float)
+        cols["phi_max_theory"] = np.array([r["differences"]["phi_max"][1] for r in res], float)
+        files.append(write_csv(f"{stem}.csv", {**cols, **status_columns(res)}))
+    if "png" in formats and res:
+        files.append(save_figure(band_amplitude_figure(res), f"{stem}_amplitude.png"))
+        for j, r in enumerate(res):
+            files.append(save_figure(band_profile_figure(r), f"{stem}_profiles_{j}.png"))
+    return files
+
+
+WRITERS = {"dem_usf": _write_usf, "dem_onset": _write_onset, "dem_band": _write_band}

@@ -2,7 +2,7 @@
 its block averages, the particles against the closures, the onset test's
 n = 1 amplitude against the theory's growth, and density profiles in time.
 Each takes the plain dicts the particle analyses store (``DemUSF.to_dict``
-plus a subsampled ``series``; ``DemOnset.to_dict`` plus a ``profile``)."""
+plus a subsampled ``series``; ``DemOnset.to_dict`` and ``DemBand.to_dict`` plus a ``profile``)."""
 from __future__ import annotations
 
 import numpy as np
@@ -122,5 +122,61 @@ def onset_profile_figure(results: list, title: str = ""):
     r0 = results[0]
     fig.suptitle(title or f"density across the shear in time, disks, $\\phi$ = {r0['phi']:g}, $e$ = {r0['e']:g}",
                  fontsize=10)
+    fig.tight_layout()
+    return fig
+
+
+BAND_FIELDS = (("phi", r"solid fraction $\phi$", "1"), ("u_dev", r"$u - \dot\gamma y$", r"$\dot\gamma d$"),
+               ("T", r"temperature $T$", r"$(\dot\gamma d)^2$"))
+
+
+def band_profile_figure(r: dict, title: str = ""):
+    """φ, u − γ̇y and T across the box: the theory's band (bin means, line) and the particles' late
+    profiles aligned on the band's n = 1 phase (points with block error bars)."""
+    plt = plt_()
+    y = np.array(r["y"])
+    fig, axes = plt.subplots(1, 3, figsize=(13, 4.0), sharey=True)
+    for ax, (q, name, unit) in zip(axes, BAND_FIELDS):
+        ax.plot(r["theory"][q], y, "-", color="tab:red", lw=1.6, label="steady band (theory, bin means)")
+        if r.get("early"):
+            lo, hi = r.get("early_window", (2, 12))
+            ax.plot(r["early"][q], y, "s", ms=3.5, mfc="none", color="tab:blue",
+                    label=f"particles, strain {lo:g}–{hi:g} (just after the start)")
+        ax.errorbar(r["measured"][q], y, xerr=r["measured_err"][q], fmt="o", ms=3.5, color="k", capsize=2,
+                    label=f"particles, last {r.get('late', 0.5) * 100:.0f} % of the run")
+        ax.set_xlabel(f"{name} / {unit}")
+        ax.grid(alpha=0.3)
+    axes[0].set_ylabel(r"$y$ (diameters)")
+    axes[0].legend(fontsize=7, loc="best")
+    dim = "disks" if r["d"] == 2 else "spheres"
+    fig.suptitle(title or (f"box started in the band: {dim}, $\\phi$ = {r['phi']:.4g}, $e$ = {r['e']:g}, L = {r['L']:.3g} "
+                           f"= {r['L_over_2Hc']:.2f}$\\cdot 2H_c$, {r['settings']['strain']:g} strains: {r['verdict']}"),
+                 fontsize=10)
+    fig.tight_layout()
+    return fig
+
+
+def band_amplitude_figure(results: list, title: str = ""):
+    """A1(t) of every box started in the band, its band's A1 (dashed) and three times the noise level (dotted)."""
+    plt = plt_()
+    fig, ax = plt.subplots(figsize=(8.5, 4.6))
+    colors = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    for r, c in zip(results, colors):
+        t, A = np.array(r["strain"]), np.array(r["amplitude"])
+        k = max(1, int(round(10.0 / max(t[1] - t[0], 1e-12))))            # running mean over 10 strains
+        sm = np.convolve(A, np.ones(k) / k, mode="valid") if len(A) > 2 * k else A
+        ts = t[k // 2:k // 2 + len(sm)] if len(A) > 2 * k else t
+        ax.plot(t, A, lw=0.5, color=c, alpha=0.3)
+        ax.plot(ts, sm, lw=1.6, color=c, label=f"$\\phi$ = {r['phi']:.4g}, $e$ = {r['e']:g}, L = {r['L']:.3g} "
+                                                f"({r['L_over_2Hc']:.2f}$\\cdot 2H_c$): {r['verdict']}")
+        ax.axhline(r["amplitude_theory"], color=c, ls="--", lw=1.2)
+        ax.axhline(3 * r["noise_floor"], color=c, ls=":", lw=0.9)
+    ax.set_yscale("log")
+    ax.set_ylim(1.5e-3, 1.2)          # room below the curves for the legend
+    ax.set_xlabel(r"strain $\dot\gamma t$")
+    ax.set_ylabel(r"relative amplitude of the $n = 1$ density mode $A_1$")
+    ax.set_title(title or "boxes started in the theory's band; dashed: the band's $A_1$, dotted: 3 × the noise level, "
+                 "faint: each window, solid: mean over 10 strains", fontsize=8)
+    ax.legend(fontsize=7, loc="lower left")
     fig.tight_layout()
     return fig

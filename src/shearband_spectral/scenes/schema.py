@@ -457,6 +457,24 @@ class DemOnsetSpec(_Analysis):
         return self
 
 
+class DemBandSpec(_Analysis):
+    """A periodic particle shear box started in the theory's steady band of the same (phi, e, L) (docs/dem.md):
+    does it hold, and how do its late profiles compare; L as box heights or multiples of 2 H_c (> 1)."""
+    L: Annotated[list[Annotated[float, Field(ge=2, allow_inf_nan=False)]], Field(min_length=1)] | None = None
+    L_over_2Hc: Annotated[list[Annotated[float, Field(gt=1, allow_inf_nan=False)]], Field(min_length=1)] | None = None
+    strain: Annotated[float, Field(gt=0, allow_inf_nan=False)] = 400.0
+    late: Annotated[float, Field(gt=0, le=1, allow_inf_nan=False)] = 0.5
+    aspect: Annotated[float, Field(ge=0.1, le=10, allow_inf_nan=False)] = 1.0
+    stiffness: Annotated[float, Field(gt=0, allow_inf_nan=False)] = 2e4
+    seed: Annotated[int, Field(ge=0)] = 1
+
+    @model_validator(mode="after")
+    def _one_of(self):
+        if (self.L is None) == (self.L_over_2Hc is None):
+            raise ValueError("give exactly one of L (box heights) and L_over_2Hc (multiples of 2 H_c)")
+        return self
+
+
 ANALYSES = {
     "spectrum": SpectrumSpec, "dominant": DominantSpec, "growth_rate_map": GrowthRateMapSpec,
     "neutral_curve": NeutralCurveSpec, "onset": OnsetSpec, "eigenfunctions": EigenfunctionsSpec,
@@ -466,7 +484,7 @@ ANALYSES = {
     "branch": BranchSpec, "landau": LandauSpec,
     "wavevector_dominant": WavevectorDominantSpec, "spanwise_dominant": SpanwiseDominantSpec,
     "spanwise_map": SpanwiseMapSpec, "couette": CouetteSpec, "walls_map": WallsMapSpec,
-    "dem_usf": DemUsfSpec, "dem_onset": DemOnsetSpec,
+    "dem_usf": DemUsfSpec, "dem_onset": DemOnsetSpec, "dem_band": DemBandSpec,
 }
 
 # what Johnson-Jackson walls allow: the analyses about any steady base state

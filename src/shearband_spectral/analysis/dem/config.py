@@ -29,10 +29,11 @@ class Box:
     phi: float
     cells: tuple
     lengths: tuple
+    count: int = 0          # the particles when not every lattice site is filled (``band``); 0: the lattice's
 
     @property
     def N(self) -> int:
-        return int(np.prod(self.cells)) * PER_CELL[self.d]
+        return int(self.count) if self.count else int(np.prod(self.cells)) * PER_CELL[self.d]
 
     @property
     def L(self) -> float:
@@ -44,7 +45,8 @@ class Box:
         return float(np.prod(self.lengths))
 
     def to_dict(self) -> dict:
-        return {"d": self.d, "phi": self.phi, "N": self.N, "cells": list(self.cells), "lengths": list(self.lengths)}
+        return {"d": self.d, "phi": self.phi, "N": self.N, "cells": list(self.cells), "lengths": list(self.lengths),
+                "count": int(self.count)}
 
 
 def check_dimension(d) -> int:

@@ -99,8 +99,9 @@ def profile_dataset(segment_dirs, d: int, L: float, dt: float, shear_rate: float
 
 
 def fourier_amplitude(profile, n: int = 1):
-    """|φ̂_n|/φ0 of the binned density: the relative amplitude of the box mode exp(2πi n y/L)."""
-    phi = np.asarray(profile.phi)
+    """|φ̂_n|/φ0 of the binned density (a profile dataset, or the bin values themselves): the
+    relative amplitude of the box mode exp(2πi n y/L)."""
+    phi = np.asarray(getattr(profile, "phi", profile))
     nb = phi.shape[-1]
     k = np.exp(-2j * np.pi * n * (np.arange(nb) + 0.5) / nb)
     return 2 * np.abs(phi @ k) / nb / np.mean(phi, axis=-1)

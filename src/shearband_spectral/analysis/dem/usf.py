@@ -131,15 +131,18 @@ def _settings(phi, e, d, N, aspect, stiffness, steps_per_contact, strain, transi
             "nbins": int(nbins), "seed": int(seed), "amplitude": float(amplitude)}, box, contact
 
 
-def simulate(settings: dict, box, contact, workdir=None, executable=None, progress=True, desc="DEM"):
-    """Run (or resume) the particle simulation of ``settings``; return (series, profiles)."""
+def simulate(settings: dict, box, contact, workdir=None, executable=None, progress=True, desc="DEM", start=None):
+    """Run (or resume) the particle simulation of ``settings``; return (series, profiles).
+    ``start``: (positions, velocities) of the first segment (default: the lattice start
+    of ``initial_configuration``)."""
     s = settings
     temp = None
     if workdir is None:
         temp = workdir = tempfile.mkdtemp(prefix="shearband-dem-")
     try:
         def initial(path):
-            x, v = initial_configuration(box, s["T_guess"], s["shear_rate"], s["seed"], s["amplitude"])
+            x, v = start if start is not None else initial_configuration(box, s["T_guess"], s["shear_rate"],
+                                                                         s["seed"], s["amplitude"])
             write_data(path, box, x, v)
 
         def script(k, start, nsteps):
