@@ -381,3 +381,21 @@ def test_in_plane_terms_are_the_three_dimensional_ones_at_kz_zero():
 def test_spanwise_perturbations_need_spheres():
     with pytest.raises(ValueError, match="need d = 3"):
         linear_terms(sb.USF(0.4, 0.6, 20.0), spanwise=True)
+
+
+def test_the_disk_cache_returns_what_the_derivation_gives(tmp_path, monkeypatch):
+    """The pieces every operator is built from come from a disk cache in a fresh process: they must be
+    the derivation's own, and a damaged cache file must be derived again, not trusted."""
+    from shearband_spectral.equations import cache
+    from shearband_spectral.equations.linearize import derive_linear_pieces, linear_pieces
+    for d, spanwise in ((2, False), (3, True)):
+        assert linear_pieces(d, spanwise) == derive_linear_pieces(d, spanwise)
+    monkeypatch.setenv("SHEARBAND_CACHE", str(tmp_path))
+    calls = []
+    derive = lambda: calls.append(1) or ("derived", 42)                        # noqa: E731
+    assert cache.disk_cache("probe", derive) == ("derived", 42) and len(calls) == 1
+    assert cache.disk_cache("probe", derive) == ("derived", 42) and len(calls) == 1     # read back
+    (path,) = tmp_path.glob("probe-*.pkl")
+    path.write_bytes(b"not a pickle")
+    assert cache.disk_cache("probe", derive) == ("derived", 42) and len(calls) == 2     # derived again
+    assert cache.disk_cache("probe", derive) == ("derived", 42) and len(calls) == 2     # and rewritten

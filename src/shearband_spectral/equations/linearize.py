@@ -33,6 +33,7 @@ from functools import lru_cache
 
 import sympy as sp
 
+from .cache import disk_cache
 from .statement import (ADVECTED, ADVECTED_3D, EQUATIONS, EQUATIONS_3D, FIELDS, FIELDS_3D, INERTIA, H, Term,
                         advection, constitutive, for_dimension, terms, values, x_derivatives, y_derivatives,
                         z_derivatives)
@@ -131,7 +132,15 @@ def _advection_pieces(equation: str, fields, spanwise: bool) -> list[LinearPiece
 @lru_cache(maxsize=None)
 def linear_pieces(d: int, spanwise: bool = False) -> tuple[LinearPiece, ...]:
     """Every linear piece of every balance law in dimension ``d``, in-plane
-    or with the spanwise velocity (cached: sympy runs once per case)."""
+    or with the spanwise velocity.  Cached in the process, and on disk
+    (``disk_cache``): the sympy derivation takes 1.3 s (in-plane) and 2.2 s
+    (three-dimensional) of every fresh process, its unpickling 10 ms."""
+    return disk_cache(f"linear_pieces-d{int(d)}-{'3d' if spanwise else '2d'}",
+                      lambda: derive_linear_pieces(d, spanwise))
+
+
+def derive_linear_pieces(d: int, spanwise: bool = False) -> tuple[LinearPiece, ...]:
+    """The derivation behind ``linear_pieces`` (sympy, no cache)."""
     fields = FIELDS_3D if spanwise else FIELDS
     advected = ADVECTED_3D if spanwise else ADVECTED
     out = []
