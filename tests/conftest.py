@@ -8,9 +8,10 @@ os.environ.setdefault("MPI4PY_MPIABI", "openmpi")
 # ``make test`` runs ``pytest -n 2 --dist loadfile``: each file is one unit on one worker.  Handing the
 # files out longest first (measured wall times, roughly) lets the two workers finish together instead
 # of one starting the docs build last.
-HEAVIEST_FIRST = ("test_docs.py", "test_benchmarks_quick.py", "test_figures.py", "test_simulation.py",
-                  "test_bands.py", "test_streamwise.py", "test_cli.py", "test_robustness.py", "test_dedalus.py",
-                  "test_nonmodal.py", "test_thermal_wall.py")
+HEAVIEST_FIRST = ("test_docs.py", "test_cli.py", "test_walls.py", "test_bands.py", "test_robustness.py",
+                  "test_simulation.py", "test_benchmarks_quick.py", "test_hard_cases.py", "test_figures.py",
+                  "test_walls_operator.py", "test_dem.py", "test_three_d.py", "test_scene_manners.py",
+                  "test_dedalus.py", "test_streamwise.py", "test_dem_band.py")
 
 
 def pytest_collection_modifyitems(session, config, items):
