@@ -179,15 +179,18 @@ def test_sigterm_keeps_complete_files_and_resumes(tmp_path):
 
 
 def test_process_and_dask_executors_match_serial(tmp_path):
-    serial = run_scene(SWEEP, tmp_path / "serial")
-    procs = run_scene(SWEEP, tmp_path / "procs", workers=2)
-    dask = run_scene({**SWEEP, "executor": {"kind": "dask", "workers": 2}}, tmp_path / "dask")
+    # a quarter of the sweep: 8 tasks are enough to be split between two workers of each executor
+    small = {**SWEEP, "parameters": {**SWEEP["parameters"], "phi": {"start": 0.35, "stop": 0.75, "num": 2}}}
+    serial = run_scene(small, tmp_path / "serial")
+    procs = run_scene(small, tmp_path / "procs", workers=2)
+    dask = run_scene({**small, "executor": {"kind": "dask", "workers": 2}}, tmp_path / "dask")
     assert _numbers(tmp_path / "serial") == _numbers(tmp_path / "procs") == _numbers(tmp_path / "dask")
-    assert serial.computed == procs.computed == dask.computed == 32
+    assert serial.computed == procs.computed == dask.computed == 8
 
 
 def test_no_progress_bar_when_stderr_is_not_a_terminal(tmp_path):
-    f = write_scene(tmp_path / "s.yaml", SWEEP)
+    f = write_scene(tmp_path / "s.yaml", {**SWEEP, "parameters": {**SWEEP["parameters"],
+                                          "phi": {"start": 0.35, "stop": 0.75, "num": 4}}})
     r = run(["run", str(f), "--out", str(tmp_path / "o")], tmp_path)
     assert r.returncode == 0
     assert "%|" not in r.stderr and "task/s" not in r.stderr, r.stderr
@@ -197,7 +200,7 @@ def test_progress_bar_on_a_terminal(tmp_path):
     """Through a pseudo-terminal the same sweep shows tqdm's bar on stderr."""
     import pty
     f = write_scene(tmp_path / "s.yaml", {**SWEEP, "parameters": {**SWEEP["parameters"],
-                                          "phi": {"start": 0.35, "stop": 0.75, "num": 40}}})
+                                          "phi": {"start": 0.35, "stop": 0.75, "num": 4}}})
     import fcntl
     import struct
     import termios

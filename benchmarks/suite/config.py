@@ -76,7 +76,7 @@ def config(quick: bool) -> dict:
             default_path_dense=[32], default_path_sparse=[128], rss=[("ultraspherical-sparse", 128, "raw")],
             map_sizes=[10, 20], map_full=20, loop_subset=2, wall_sizes=[2], wall_reps=1,
             shift_states=["easy"], shift_N=48, shift_offsets=[0.0, 1e-3], qz_states=["easy"], qz_N=[32],
-            race_rounds=2,
+            race_rounds=1,      # a smoke run: one round shows the race runs and writes its rows
         )
     rss = ([("ultraspherical-dense", n, w) for n in (32, 64, 128, 256) for w in ("raw", "checked")]
            + [("ultraspherical-sparse", n, w) for n in (512, 1024, 2048) for w in ("raw", "checked")])
