@@ -75,10 +75,8 @@ def _where_the_time_goes(fn):
     st = pstats.Stats(prof).stats
     def cum(name):
         return sum(v[3] for k, v in st.items() if k[2] == name)
-    def tot(name):
-        return sum(v[2] for k, v in st.items() if k[2] == name)
     total = max(v[3] for v in st.values())
-    return {"total": total, "screen eigenvalues (Hessenberg QR)": tot("eigvals") + cum("eig") - cum("eigvals"),
+    return {"total": total, "screen eigenvalues (Hessenberg QR, scipy's eigvals)": cum("eigvals"),
             "dense shift-invert operator W": cum("dense_eigvals") - cum("eigvals") if cum("dense_eigvals") else 0.0,
             "inverse iteration (LU + solves)": cum("nearest_eig"),
             "checked solve at the maximizer": cum("_checked")}
