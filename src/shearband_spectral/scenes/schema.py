@@ -439,12 +439,10 @@ class DemUsfSpec(_Analysis):
     seed: Annotated[int, Field(ge=0)] = 1
 
 
-class DemOnsetSpec(_Analysis):
-    """Banding in a periodic particle shear box of height L against the theory's L > 2 H_c (docs/dem.md);
-    L as box heights or as multiples of 2 H_c (L_over_2Hc), at every (phi, e)."""
+class _DemBoxSpec(_Analysis):
+    """A periodic particle shear box: its height L as box heights or as multiples of 2 H_c (L_over_2Hc)."""
     L: Annotated[list[Annotated[float, Field(ge=2, allow_inf_nan=False)]], Field(min_length=1)] | None = None
     L_over_2Hc: Annotated[list[Annotated[float, Field(gt=0, allow_inf_nan=False)]], Field(min_length=1)] | None = None
-    amplitude: Annotated[float, Field(ge=0, le=0.9, allow_inf_nan=False)] = 0.1
     strain: Annotated[float, Field(gt=0, allow_inf_nan=False)] = 1000.0
     aspect: Annotated[float, Field(ge=0.1, le=10, allow_inf_nan=False)] = 1.0
     stiffness: Annotated[float, Field(gt=0, allow_inf_nan=False)] = 2e4
@@ -457,22 +455,18 @@ class DemOnsetSpec(_Analysis):
         return self
 
 
-class DemBandSpec(_Analysis):
+class DemOnsetSpec(_DemBoxSpec):
+    """Banding in a periodic particle shear box of height L against the theory's L > 2 H_c (docs/dem.md);
+    L as box heights or as multiples of 2 H_c (L_over_2Hc), at every (phi, e)."""
+    amplitude: Annotated[float, Field(ge=0, le=0.9, allow_inf_nan=False)] = 0.1
+
+
+class DemBandSpec(_DemBoxSpec):
     """A periodic particle shear box started in the theory's steady band of the same (phi, e, L) (docs/dem.md):
     does it hold, and how do its late profiles compare; L as box heights or multiples of 2 H_c (> 1)."""
-    L: Annotated[list[Annotated[float, Field(ge=2, allow_inf_nan=False)]], Field(min_length=1)] | None = None
     L_over_2Hc: Annotated[list[Annotated[float, Field(gt=1, allow_inf_nan=False)]], Field(min_length=1)] | None = None
     strain: Annotated[float, Field(gt=0, allow_inf_nan=False)] = 400.0
     late: Annotated[float, Field(gt=0, le=1, allow_inf_nan=False)] = 0.5
-    aspect: Annotated[float, Field(ge=0.1, le=10, allow_inf_nan=False)] = 1.0
-    stiffness: Annotated[float, Field(gt=0, allow_inf_nan=False)] = 2e4
-    seed: Annotated[int, Field(ge=0)] = 1
-
-    @model_validator(mode="after")
-    def _one_of(self):
-        if (self.L is None) == (self.L_over_2Hc is None):
-            raise ValueError("give exactly one of L (box heights) and L_over_2Hc (multiples of 2 H_c)")
-        return self
 
 
 ANALYSES = {
