@@ -199,8 +199,10 @@ def test_no_progress_bar_when_stderr_is_not_a_terminal(tmp_path):
 def test_progress_bar_on_a_terminal(tmp_path):
     """Through a pseudo-terminal the same sweep shows tqdm's bar on stderr."""
     import pty
+    # long enough that the reader sees the bar while the run lasts (a pty's buffered output can be lost
+    # once the child closes it: with 8 tasks the read came back empty in 2 of 3 runs)
     f = write_scene(tmp_path / "s.yaml", {**SWEEP, "parameters": {**SWEEP["parameters"],
-                                          "phi": {"start": 0.35, "stop": 0.75, "num": 4}}})
+                                          "phi": {"start": 0.35, "stop": 0.75, "num": 40}}})
     import fcntl
     import struct
     import termios
