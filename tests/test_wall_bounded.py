@@ -171,3 +171,26 @@ def test_multiplication_operator_is_the_chebyshev_product(dense, lam, monkeypatc
     got = us.multiplication(M, c, lam) @ (S @ g)
     want = S @ C.chebmul(c, g)[:M]
     assert np.max(np.abs(got - want)) < 1e-13 * np.max(np.abs(want))
+
+
+def test_a_k_mode_solve_arpack_cannot_converge_is_the_dense_answer(monkeypatch):
+    """Below size 2000 a k-mode solve that ARPACK does not converge falls back to the whole dense
+    spectrum: its k eigenpairs must be the k nearest σ of that spectrum, each a true eigenpair."""
+    import scipy.sparse.linalg as spla
+    from shearband_spectral.solvers import eig
+    from shearband_spectral.solvers.solve import family
+    state = sb.USF(0.5, 0.6, 20.0)
+    pencil = family("ultraspherical", state, 48, streamwise=True).pencil(0.7)
+    sigma = 0.01
+    ref, _ = eig.dense_eigs(pencil, sigma)
+    want = ref[np.argsort(np.abs(ref - sigma))[:6]]
+
+    def no_convergence(*a, **kw):
+        raise spla.ArpackNoConvergence("forced", np.zeros(0), np.zeros((0, 0)))
+    monkeypatch.setattr(eig.spla, "eigs", no_convergence)
+    lam, Z = eig.sparse_eigs(pencil, 6, sigma)
+    assert np.allclose(lam, want, rtol=0, atol=1e-12 * np.max(np.abs(want)))
+    A, B = pencil.A.toarray(), pencil.B.toarray()
+    for w, z in zip(lam, Z.T):
+        r = A @ z - w * (B @ z)
+        assert np.linalg.norm(r) <= 1e-9 * (np.linalg.norm(A) + abs(w) * np.linalg.norm(B)) * np.linalg.norm(z)

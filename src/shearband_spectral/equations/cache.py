@@ -41,7 +41,10 @@ def disk_cache(name: str, derive):
     """``derive()``, pickled under ``cache_dir()`` by ``name`` and the source
     digest; a missing, unreadable or foreign file is derived again (and
     rewritten atomically when the directory is writable)."""
-    path = cache_dir() / f"{name}-{_source_digest()}.pkl"
+    try:
+        path = cache_dir() / f"{name}-{_source_digest()}.pkl"
+    except (OSError, RuntimeError):     # no home directory to be found: no disk cache
+        return derive()
     try:
         with open(path, "rb") as fh:
             stored = pickle.load(fh)
