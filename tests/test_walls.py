@@ -8,7 +8,7 @@ balance), and the scene / CLI behaviour (``walls:`` in the model block, the
 couette and walls_map analyses, refusals, bad input).
 
 The operator-vs-Jacobian and three-path checks of the linear operators about
-a Couette state are in the lead's tests and are not repeated here."""
+a Couette state are in tests/test_walls_operator.py and are not repeated here."""
 import numpy as np
 import pytest
 import scipy.linalg as sla
