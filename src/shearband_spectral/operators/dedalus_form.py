@@ -125,6 +125,7 @@ from numpy.polynomial import chebyshev as C
 from ..equations.evaluate import linear_terms
 from ..equations.statement import FIELDS_3D
 from .pencil import FIELDS, check_kx, check_kz, check_N, spanwise_wall_order, wall_ratio
+from .shift_invert import nearest_eigenpairs
 from .walls import boundary_coefficients, has_wall_rows
 
 # scripts/setup.sh builds Dedalus with the system OpenMPI's mpicc; mpi4py >= 4.1 loads the first libmpi it
@@ -228,9 +229,6 @@ def _parameter_name(i: int, sig) -> str:
 
 
 NCC_ROUNDOFF = 4 * np.finfo(float).eps     # see ``DedalusForm.set_state``
-# below this size a k-mode solve that ARPACK does not converge in max(60, n/4) restarts is done whole,
-# as in ``solvers.eig.sparse_eigs``
-DENSE_FALLBACK = 2000
 
 
 class DedalusForm:
@@ -458,20 +456,11 @@ class DedalusForm:
         Bc = B.astype(dtype).tocsr()
         W = spla.LinearOperator((n, n), matvec=lambda x: lu.solve(Bc @ x), dtype=dtype)
         v0 = np.cos(np.arange(n) + 1.0).astype(dtype)        # reproducible ARPACK start
-        small = n <= DENSE_FALLBACK
-        try:
-            nu, V = spla.eigs(W, k=k, which="LM", v0=v0, maxiter=max(60, n // 4) if small else None)
-        except spla.ArpackNoConvergence:
-            if small:
-                # a cluster of nearly equal |ν|: the whole spectrum costs less than ARPACK's restarts
-                # (measured: 7e4 solves, 27 s, at size 260), and its k nearest σ are the answer
-                lam, Z = self.eigs_dense(sigma)
-                pick = np.argsort(np.abs(lam - sigma), kind="stable")[:k]
-                return lam[pick], Z[:, pick]
-            # a larger Krylov space separates the cluster
-            nu, V = spla.eigs(W, k=k, which="LM", v0=v0, ncv=min(n - 1, max(4 * k + 1, 60)), maxiter=50 * n)
-        ok = np.abs(nu) > 0
-        return sigma + 1.0 / nu[ok], self.subproblem.pre_right @ (c[:, None] * V[:, ok])
+
+        def finish(nu, V):
+            ok = np.abs(nu) > 0
+            return sigma + 1.0 / nu[ok], self.subproblem.pre_right @ (c[:, None] * V[:, ok])
+        return nearest_eigenpairs(W, k, sigma, v0, lambda: self.eigs_dense(sigma), finish)
 
     def _equilibrated(self):
         """(A', B', c): Dedalus's L and −M with their unknowns scaled by the

@@ -22,6 +22,7 @@ import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
 from ..operators.pencil import band_parts, interleaving
+from ..operators.shift_invert import nearest_eigenpairs
 
 
 def _dtype(sigma, *mats):
@@ -172,12 +173,6 @@ def dense_eigvals(pencil, sigma: complex = 0.0) -> np.ndarray:
     return sigma + 1.0 / nu[_finite(nu, pencil)]
 
 
-# below this size a k-mode solve that ARPACK does not converge in max(60, n/4) restarts is done
-# whole (dense, then the k nearest σ): the restarts a cluster of eigenvalues costs beyond that
-# exceed the O(n³) of the whole spectrum
-DENSE_FALLBACK = 2000
-
-
 def sparse_eigs(pencil, k: int, sigma: complex = 0.0, *, tol: float = 0.0, maxiter: int | None = None):
     """k eigenpairs nearest σ: sparse LU of A − σB + ARPACK on W = (A − σB)^{-1} B."""
     sigma = _real_if_possible(sigma)
@@ -191,22 +186,9 @@ def sparse_eigs(pencil, k: int, sigma: complex = 0.0, *, tol: float = 0.0, maxit
     W = spla.LinearOperator((n, n), matvec=lambda x: solve(Bd @ x), dtype=dtype)
     # a deterministic start vector makes repeated solves reproducible
     v0 = np.cos(np.arange(n) + 1.0).astype(dtype)
-    small = n <= DENSE_FALLBACK
-    try:
-        nu, Z = spla.eigs(W, k=k, which="LM", v0=v0, tol=tol,
-                          maxiter=maxiter if maxiter is not None else (max(60, n // 4) if small else None))
-    except spla.ArpackNoConvergence:
-        if small:
-            # a cluster of nearly equal |ν| (e.g. many modes near a neutral one): ARPACK restarts
-            # thousands of times (measured: 9e4 solves at size 436, 17 s), while the whole spectrum
-            # costs a fraction of a second at this size; the k nearest σ are ARPACK's LM answer
-            lam, Zd = dense_eigs(pencil, sigma)
-            pick = np.argsort(np.abs(lam - sigma), kind="stable")[:k]
-            return lam[pick], Zd[:, pick]
-        # a larger Krylov space separates the cluster
-        nu, Z = spla.eigs(W, k=k, which="LM", v0=v0, tol=tol, ncv=min(n - 1, max(4 * k + 1, 60)),
-                          maxiter=max(maxiter or 0, 50 * n))
-    return sigma + 1.0 / nu, c[:, None] * Z
+    # a cluster of nearly equal |ν| that ARPACK cannot split cheaply: the whole spectrum (``shift_invert``)
+    return nearest_eigenpairs(W, k, sigma, v0, lambda: dense_eigs(pencil, sigma),
+                              lambda nu, Z: (sigma + 1.0 / nu, c[:, None] * Z), tol=tol, maxiter=maxiter)
 
 
 def nearest_eig(pencil, sigma: complex, x0=None, *, tol: float = 1e-13, maxiter: int = 12):

@@ -29,6 +29,7 @@ from .._validation import positive_int
 from ..operators.collocation import collocation_family
 from ..operators.pencil import check_kx, check_kz, check_N
 from ..operators.reduced import dispersion_parts
+from ..operators.shift_invert import nearest
 from ..operators.ultraspherical import ultraspherical_family
 from .eig import dense_eigs, dense_eigvals, sparse_eigs
 from .families import match, missing as missing_exact, resolvable_beta
@@ -134,7 +135,7 @@ def _eigs(method, state, N, k, sigma, kx, kz=0.0, vectors=True):
         # 4.7 s at 1460); the k eigenvalues nearest σ, as ARPACK's LM of 1/(ω − σ) would give, taken
         # from the whole spectrum.  Larger ones stay with ARPACK (the O(n³) whole spectrum: 20 s at 2350)
         lam = dense_eigvals(pencil, sigma)
-        return pencil, lam[np.argsort(np.abs(lam - sigma), kind="stable")[:k]], None
+        return pencil, lam[nearest(lam, sigma, k)], None
     lam, Z = dense_eigs(pencil, sigma) if k is None else sparse_eigs(pencil, k, sigma)
     return pencil, lam, Z
 
