@@ -113,10 +113,12 @@ def _growth(vals, model, effects):
 def _closed_function(var, vals, model, effects):
     if var == "H":
         return None  # explicit: H = H_c
-    # e-phi: H_c(φ, e) − H, with H_c = ∞ mapped to a large positive number
+    # e-phi: H_c(φ, e) − H, with H_c = ∞ mapped to a large positive number; H_c broadcasts, so a whole
+    # bracketing grid of e is one evaluation (a float for brentq's scalar e)
     def g(e):
         Hc = critical_width(vals["phi"], e, model, effects)
-        return (min(Hc, 1e300) if np.isfinite(Hc) else 1e300) - vals["H"]
+        out = np.where(np.isfinite(Hc), np.minimum(Hc, 1e300), 1e300) - vals["H"]
+        return float(out) if np.ndim(out) == 0 else out
     return g
 
 
@@ -154,10 +156,8 @@ def neutral_curve(plane: str, fixed: dict, *, num: int = 120, param_range=None, 
             Hc = critical_width(base["phi"], base["e"], model, effects)
             roots = [Hc] if np.isfinite(Hc) and v_lo <= Hc <= v_hi and Hc > 0 else []
         elif method == "closed-form":
-            # H_c broadcasts: the whole bracketing grid in one evaluation, brentq on scalars
-            Hc = critical_width(base["phi"], grid, model, effects)
-            gv = np.where(np.isfinite(Hc), np.minimum(Hc, 1e300), 1e300) - base["H"]
-            roots = _roots(_closed_function(var, base, model, effects), grid, xtol, gv)
+            g = _closed_function(var, base, model, effects)
+            roots = _roots(g, grid, xtol, g(grid))
         else:
             f = lambda x, base=base: _growth({**base, var: x}, model, effects)
             gv = None
