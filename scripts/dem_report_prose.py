@@ -119,8 +119,9 @@ theory is the band at the particle count's own mean φ (within 1e-3 of the asked
 2e4 stiff relative to the band's hottest T (the cold dense part is harder still). The binned profiles,
 each shifted by its n = 1 phase (the band may drift along y), are averaged over the last half of the
 run. Verdict: **dissolved** (late A1 at most 3 × the noise level), **decaying** or **growing** (ln A1
-still trends over the late half by more than 3σ), else **held** (at least half the band's A1) or
-**weakened**. These runs used LAMMPS {band_lammps} (the apt build that `scripts/setup.sh` installs).
+still trends over the late half by more than 3σ), **undetermined** (no trend fitted, or one within its
+3σ would still halve A1 over the run: too short to tell), else **held** (at least half the band's A1)
+or **weakened**. These runs used LAMMPS {band_lammps} (the apt build that `scripts/setup.sh` installs).
 
 """
 

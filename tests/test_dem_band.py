@@ -107,7 +107,9 @@ def test_band_scene_starts_in_the_band_and_writes_its_table(tmp_path):
     rows = list(csv.DictReader(open(tmp_path / "out" / "00_dem_band.csv")))
     assert {"verdict", "amplitude_theory", "late_amplitude", "max_abs_difference_phi", "closure",
             "crosscheck_ok"} <= set(rows[0])
-    assert rows[0]["verdict"] in ("held", "weakened", "decaying", "growing", "dissolved")
+    assert rows[0]["verdict"] in ("held", "weakened", "decaying", "growing", "dissolved", "undetermined")
+    # three strains cannot show a band that holds (no trend can be fitted to three windows)
+    assert r["verdict"] not in ("held", "weakened"), r["verdict"]
     assert (tmp_path / "out" / "00_dem_band_amplitude.png").exists()
     assert (tmp_path / "out" / "00_dem_band_profiles_0.png").exists()
     assert not [p for p in (tmp_path / "out").iterdir() if p.name.startswith(".")]

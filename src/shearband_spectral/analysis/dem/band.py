@@ -214,11 +214,19 @@ class DemBand:
     def verdict(self) -> str:
         """'dissolved' (the late amplitude at or below 3 × the noise level), 'decaying' or
         'growing' (ln A1 still trends over the late window, beyond 3 standard errors: not a
-        saturated state yet), else 'held' (at least half the band's amplitude) or 'weakened'."""
+        saturated state yet), 'undetermined' (no trend could be fitted, or one within its 3
+        standard errors would still halve the amplitude over the run's length: too short to
+        tell a saturated band from a slowly dissolving one), else 'held' (at least half the
+        band's amplitude) or 'weakened'."""
         if self.late_amplitude <= 3 * self.noise_floor:
             return "dissolved"
+        if not (np.isfinite(self.trend) and np.isfinite(self.trend_err)):
+            return "undetermined"
         if abs(self.trend) > TREND_SIGMA * self.trend_err:
             return "decaying" if self.trend < 0 else "growing"
+        span = float(self.strain[-1] - self.strain[0]) if self.strain.size > 1 else 0.0
+        if (abs(self.trend) + TREND_SIGMA * self.trend_err) * span > math.log(2.0):
+            return "undetermined"
         return "held" if self.late_amplitude >= HELD * self.amplitude_theory else "weakened"
 
     def differences(self) -> dict:
