@@ -115,10 +115,9 @@ def plan(kind, o, params, model, points, out):
                 opts["amplitude"] = o.amplitude
             else:
                 opts["late"] = o.late
+                from ..analysis.dem.band import check_band_height
                 for L in heights:       # refuse before any particle runs: a band needs L > 2 H_c
-                    if not L > 2 * Hc:
-                        raise ValueError(f"dem_band: L={L:g} is not allowed at phi={p:g}, e={e:g}: a periodic box "
-                                         f"has a band only for L > 2 H_c = {2 * Hc:.6g}")
+                    check_band_height(p, e, float(L), _closure(model))
             for i, L in enumerate(heights):
                 key = f"{'o' if kind == 'dem_onset' else 'b'}{j:03d}-{i:03d}"
                 jobs.append((key, (f"{kind}_task", dict(model=model, phi=p, e=e, L=float(L), options=opts,

@@ -39,17 +39,24 @@ TREND_SIGMA = 3.0       # a late trend of ln A1 beyond this many standard errors
 LATTICE_MARGIN = 0.02   # the dense start lattice's solid fraction above the band's maximum
 
 
+def check_band_height(phi, e, L, model) -> float:
+    """H_c(φ, e) of ``model``; ValueError naming L unless L > 2 H_c (by a relative 1e-6: the branch
+    needs room to leave its onset), where alone a periodic box of height L has a band."""
+    Hc = float(critical_width(phi, e, model))
+    if not L / 2.0 > Hc * (1 + 1e-6):
+        raise ValueError(f"L={L!r} is not allowed: a periodic box of height L has a band only for L > 2 H_c = "
+                         f"{2 * Hc:.6g} at phi={phi!r}, e={e!r} ({model.label})")
+    return Hc
+
+
 def theory_band(phi, e, L, model, N: int = 64):
     """The steady band of the channel of width H = L/2 (``band_branch`` from its
     onset at H_c to H; the branch crosses φ_f by itself).  Raises ValueError
     when L ≤ 2 H_c (no band: the USF is the box's only streamwise-independent
     steady state near it) or when the branch stops before H."""
     from ..bands import band_branch
-    Hc = float(critical_width(phi, e, model))
+    Hc = check_band_height(phi, e, L, model)
     H = L / 2.0
-    if not H > Hc * (1 + 1e-6):
-        raise ValueError(f"L={L!r} is not allowed: a periodic box of height L has a band only for L > 2 H_c = "
-                         f"{2 * Hc:.6g} at phi={phi!r}, e={e!r} ({model.label})")
     br = band_branch(phi, e, (Hc, H), model=model, N=N)
     band = br.state(len(br) - 1)
     if abs(band.H - H) > 1e-9 * H:
@@ -338,5 +345,5 @@ def dem_band(phi, e, L, d: int = 2, *, strain: float = 400.0, late: float = 0.5,
                    settings=settings, profiles=prof, series=ser, notes=notes)
 
 
-__all__ = ["DemBand", "dem_band", "theory_band", "periodic_band", "banded_configuration", "band_at", "bin_means",
+__all__ = ["DemBand", "dem_band", "check_band_height", "theory_band", "periodic_band", "banded_configuration", "band_at", "bin_means",
            "dense_lattice"]
