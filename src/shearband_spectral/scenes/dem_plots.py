@@ -147,12 +147,14 @@ def band_profile_figure(r: dict, title: str = ""):
         ax.set_xlabel(f"{name} / {unit}")
         ax.grid(alpha=0.3)
     axes[0].set_ylabel(r"$y$ (diameters)")
-    axes[0].legend(fontsize=7, loc="best")
+    handles, labels = axes[0].get_legend_handles_labels()
+    # one legend under the panels: inside, it hid points of the density profile
+    fig.legend(handles, labels, fontsize=8, loc="lower center", ncol=len(labels), frameon=False)
     dim = "disks" if r["d"] == 2 else "spheres"
     fig.suptitle(title or (f"box started in the band: {dim}, $\\phi$ = {r['phi']:.4g}, $e$ = {r['e']:g}, L = {r['L']:.3g} "
                            f"= {r['L_over_2Hc']:.2f}$\\cdot 2H_c$, {r['settings']['strain']:g} strains: {r['verdict']}"),
                  fontsize=10)
-    fig.tight_layout()
+    fig.tight_layout(rect=(0, 0.07, 1, 1))
     return fig
 
 
