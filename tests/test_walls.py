@@ -51,7 +51,8 @@ def _first_order_check(J, ref):
     ((0.5, 0.6, 20.0), sb.johnson_jackson(1.0, 0.95)),
     ((0.3, 0.8, 20.0), sb.johnson_jackson(np.inf, 0.9)),                     # no slip, dissipating walls
     ((0.3, 0.8, 20.0), sb.johnson_jackson(0.5, 0.9, variable_specularity=True, mu_w=0.3)),
-], ids=["jj", "no-slip-cold", "li-benyahia"])
+    ((0.4, 0.6, 12.0), sb.wall_pair(sb.johnson_jackson(0.5, 0.95), sb.johnson_jackson(0.5, 0.7))),   # per wall
+], ids=["jj", "no-slip-cold", "li-benyahia", "pair"])
 def test_time_steppers_jacobian_is_the_spectrum_about_the_couette_state(state, walls):
     """The time-stepper solves the four wall values from the wall residuals
     (a Newton iteration inside every right-hand side); its complex-step

@@ -21,7 +21,10 @@ WALLS = {"source": sb.johnson_jackson(0.5, 0.97), "sink": sb.johnson_jackson(0.5
          # Li & Benyahia's φ'(r): at (0.3, 0.8, 20) the slip ratio r = H|u_sl|/√(3T) is 1.8 < r* = 2.6 (the linear
          # branch; μ_w = 0.1 gives r = 6.7 > r* = 1.6, the 1/r branch)
          "li-benyahia": sb.johnson_jackson(0.5, 0.9, variable_specularity=True, mu_w=0.3),
-         "li-benyahia-far": sb.johnson_jackson(0.5, 0.9, variable_specularity=True, mu_w=0.1)}
+         "li-benyahia-far": sb.johnson_jackson(0.5, 0.9, variable_specularity=True, mu_w=0.1),
+         # a model per wall: no y -> -y symmetry, the per-wall rows each their own
+         "pair": sb.wall_pair(sb.johnson_jackson(0.5, 0.97), sb.johnson_jackson(0.5, 0.8)),
+         "idealized-pair": sb.wall_pair(sb.idealized("flux"), sb.johnson_jackson(0.5, 0.8))}
 
 
 @pytest.fixture(scope="module")
@@ -38,7 +41,7 @@ def _rel(a, b, scale):
 
 
 @pytest.mark.parametrize("kx", [0.0, 0.8])
-@pytest.mark.parametrize("which", ["source", "sink", "li-benyahia"])
+@pytest.mark.parametrize("which", ["source", "sink", "li-benyahia", "pair"])
 def test_bulk_operator_about_the_couette_state_is_the_jacobian(couette, which, kx):
     """Interior rows: the generated operator about the steady JJ state equals
     the complex-step Jacobian of the nonlinear right-hand side (a periodic x),
@@ -80,7 +83,7 @@ def test_bulk_operator_about_the_couette_state_is_the_jacobian(couette, which, k
 
 @pytest.mark.parametrize("kx", [0.0, 0.8])
 @pytest.mark.parametrize("family", [ultraspherical_family, collocation_family])
-@pytest.mark.parametrize("which", ["source", "sink", "li-benyahia", "li-benyahia-far"])
+@pytest.mark.parametrize("which", ["source", "sink", "li-benyahia", "li-benyahia-far", "pair", "idealized-pair"])
 def test_boundary_rows_are_the_jacobian_of_the_nonlinear_wall_conditions(couette, which, family, kx):
     """For a random trial vector z, each pencil's boundary rows A z equal the
     complex-step derivative of the nonlinear JJ wall residuals at the base
@@ -110,16 +113,20 @@ def test_boundary_rows_are_the_jacobian_of_the_nonlinear_wall_conditions(couette
             assert abs(Az[row] - want) <= 1e-12 * max(abs(want), np.max(np.abs(Az[rows]))), (r, s, Az[row], want)
 
 
-@pytest.mark.parametrize("kx,paths", [(0.0, ("collocation",)), (0.7, ("collocation", "dedalus"))])
-def test_three_paths_agree_about_the_couette_state(couette, kx, paths):
+@pytest.mark.parametrize("kx,paths,which", [(0.0, ("collocation",), "sink"), (0.7, ("collocation",), "sink"),
+                                           (0.7, ("collocation", "dedalus"), "pair")])
+def test_three_paths_agree_about_the_couette_state(couette, kx, paths, which):
     """The six leading modes of the other paths against ultraspherical.  Dedalus
     at k_x ≠ 0 only: its k_x ≠ 0 problem holds every k_x = 0 term and the same
     wall rows, and a second problem (its k_x = 0 real form, cross-checked on
     the USF in test_dedalus.py) would cost two more builds of ~5 s for no term
-    the first lacks."""
+    the first lacks.  Dedalus about the state with a model per wall: with one
+    model on both walls the state is mirror-symmetric, and wall rows put on
+    the wrong wall would give the mirrored operator, with the same spectrum;
+    only an asymmetric state tells."""
     if "dedalus" in paths:
         pytest.importorskip("dedalus")
-    base = couette["sink"]
+    base = couette[which]
     lead = {m: sb.solve(base, 32, method=m, kx=kx, crosscheck=False, resolution_tol=1e-10).eigenvalues
             for m in ("ultraspherical", *paths)}
     ref = lead["ultraspherical"][:6]
@@ -151,7 +158,7 @@ def test_a_couette_state_is_solved_with_its_walls_and_checked():
     assert "collocation" in spec.crosscheck_reference
 
 
-@pytest.mark.parametrize("which", ["source", "sink"])
+@pytest.mark.parametrize("which", ["source", "sink", "pair"])
 def test_newtons_jacobian_is_the_complex_step_jacobian_of_the_couette_residual(which):
     """The steady solver's Jacobian (interior rows from the generated linear
     operator, wall rows by the complex step) is the derivative of its residual:

@@ -125,3 +125,42 @@ def test_walls_scene_runs_streamwise_dominant(tmp_path, peak):
     w = sb.solve(peak, N, kx=row["kx"]).eigenvalues[0]          # the same state, solved at the scene's k_x
     assert abs(complex(row["omega"]["re"], row["omega"]["im"]) - w) <= 1e-8 * abs(w), (row["omega"], w)
     assert "walls" in (tmp_path / "out" / "00_streamwise_dominant.csv").read_text().splitlines()[0]
+
+
+def test_a_growth_map_about_couette_states_is_the_brute_force_leader_row_by_row():
+    """``streamwise_growth_map(..., walls=)``: each row about the resolved
+    Couette state of its point; every resolved entry at k_x > 0 is the least
+    stable resolved eigenvalue of the dense pencil at the map's grid (QZ, to
+    1e-8 of the rate scale: the two-resolution acceptance), the k_x = 0 entry
+    the checked least stable mode; a density without a steady state (above
+    φ_f, where the single-domain state does not exist) is a NaN row,
+    unresolved, with the reason in ``notes``."""
+    walls = sb.johnson_jackson(1.0, 0.99)
+    m = sb.streamwise_growth_map([0.0, 0.1, 0.15], "phi", [0.1, 0.7], {"H": 10.0, "e": 0.9}, walls=walls, N=N,
+                                 base_N=28)
+    assert m.walls == walls.label() and m.axes == ("phi", "kx")
+    p = sb.couette_state(0.1, 0.9, 10.0, walls=walls, N=28)
+    scale = rate_scale(p)
+    for j, kx in enumerate((0.1, 0.15), start=1):
+        assert m.resolved[0, j]
+        assert abs(m.growth[0, j] - _resolved_leader(p, kx).real) < 1e-8 * scale, kx
+    zero = sb.solve(p, 30).eigenvalues[0]
+    assert m.resolved[0, 0] and m.N[0, 0] == 30 and abs(m.growth[0, 0] - zero.real) < 1e-10 * scale
+    assert m.growth[0, 2] > 0 > m.growth[0, 0]              # the stationary k_x > 0 mode grows, k_x = 0 decays
+    assert np.all(np.isnan(m.growth[1])) and not m.resolved[1].any()
+    assert len(m.notes) == 1 and m.notes[0].startswith("phi=0.7: no steady state")
+    ds = m.to_xarray()
+    assert ds.attrs["walls"] == walls.label() and "phi=0.7" in ds.attrs["notes"]
+
+
+def test_a_streamwise_map_scene_with_walls_marks_rows_without_a_steady_state(tmp_path):
+    from shearband_spectral.scenes.runner import run_scene
+    scene = {"name": "swmap", "model": {"walls": {"specularity": 1.0, "e_w": 0.99, "N": 28}},
+             "parameters": {"phi": [0.1, 0.7], "e": 0.9, "H": 10.0, "kx": [0.0, 0.15]},
+             "analyses": [{"streamwise_map": {"N": N}}]}
+    res = run_scene(scene, tmp_path / "out")
+    assert res.ok, res.failed
+    r = res.analyses[0]["results"]
+    assert [h["value"] for h in r["holes"]] == [0.7] and r["crosscheck_ok"]
+    csv = (tmp_path / "out" / "00_streamwise_map.csv").read_text().splitlines()
+    assert "note" in csv[0] and "no steady state" in csv[-1] and "Johnson-Jackson walls" in csv[1]

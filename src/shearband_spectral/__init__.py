@@ -37,7 +37,7 @@ from .analysis.simulation import simulate, SimulationResult, SimulationInterrupt
 from .analysis.three_d import (spanwise_dominant, wavevector_dominant, wavevector_growth_map, spanwise_growth_map,
                                classify_wavevector, mode_slices, WavevectorDominant)
 from .operators.reduced import spanwise_matrix, spanwise_eigenvalues
-from .physics.walls import Walls, idealized, johnson_jackson
+from .physics.walls import WallPair, Walls, idealized, johnson_jackson, wall_pair
 from .analysis.couette import couette_state, CouetteError
 from .analysis.couette_profile import CouetteProfile, energy_budget
 from .analysis import wall_stability       # critical width, onset density and maps with real walls
@@ -95,7 +95,7 @@ __all__ = [
     "simulate", "SimulationResult", "SimulationInterrupted",
     "spanwise_dominant", "wavevector_dominant", "wavevector_growth_map", "spanwise_growth_map",
     "classify_wavevector", "mode_slices", "WavevectorDominant", "spanwise_matrix", "spanwise_eigenvalues",
-    "Walls", "idealized", "johnson_jackson", "couette_state", "CouetteProfile", "CouetteError",
+    "Walls", "WallPair", "idealized", "johnson_jackson", "wall_pair", "couette_state", "CouetteProfile", "CouetteError",
     "energy_budget", "balanced_restitution",
     "dem_usf", "dem_onset", "dem_band", "dem_equilibrium", "DemUSF", "DemOnset", "DemBand", "ContactModel", "LammpsError", "LammpsNotFound",
     "DEMInterrupted",

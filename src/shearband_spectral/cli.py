@@ -144,7 +144,15 @@ def _summary(res) -> str:
     if model.get("closure", "gdl-disks") != "gdl-disks":
         lines.append(f"  closure: {model['closure']}")
     walls = model.get("walls") or {}
-    if walls.get("kind") == "johnson-jackson":
+    if walls.get("kind") == "pair":
+        sides = ", ".join(f"{side}: " + ("idealized (zero heat flux)" if w["kind"] == "idealized" else
+                                         "Johnson-Jackson (" + ("Li-Benyahia" if w.get("variable_specularity") else
+                                                                f"specularity {w['specularity']:g}")
+                                         + f", e_w {w['e_w']:g})") for side, w in
+                          (("bottom", walls["bottom"]), ("top", walls["top"])))
+        lines.append(f"  walls: a model per wall ({sides}); every state is the steady Couette state between them, "
+                     "not the USF")
+    elif walls.get("kind") == "johnson-jackson":
         spec = "Li-Benyahia" if walls.get("variable_specularity") else f"specularity {walls['specularity']:g}"
         lines.append(f"  walls: Johnson-Jackson ({spec}, e_w {walls['e_w']:g}); every state is the steady "
                      "Couette state between them, not the USF")
@@ -200,9 +208,13 @@ def _summary(res) -> str:
         elif t == "couette":
             for x in r[:5]:
                 b = x["energy_budget"]["relative_error"]
+                sym = x["slip"][0] == -x["slip"][1] and x["wall_flux"][0] == x["wall_flux"][1]
+                slip, flux = ((f"{x['slip'][1]:+.4g}", f"{x['wall_flux'][1]:+.4g}") if sym else
+                              (f"{x['slip'][0]:+.4g} (bottom) / {x['slip'][1]:+.4g} (top)",
+                               f"{x['wall_flux'][0]:+.4g} / {x['wall_flux'][1]:+.4g}"))
                 lines.append(f"  couette   phi={x['phi']:g} e={x['e']:g} H={x['H']:g} (Newton, N={x['N']}): slip "
-                             f"{x['slip'][1]:+.4g}, phi in [{min(x['phi_profile']):.4g}, {max(x['phi_profile']):.4g}], "
-                             f"wall heat flux {x['wall_flux'][1]:+.4g}; drift {x['drift']:.1e}, energy balance "
+                             f"{slip}, phi in [{min(x['phi_profile']):.4g}, {max(x['phi_profile']):.4g}], "
+                             f"wall heat flux {flux}; drift {x['drift']:.1e}, energy balance "
                              f"{b:.1e}; " + (f"FAILED: {x['problem']}" if x.get("problem") else "ok"))
         elif t == "walls_map":
             n = len(r["rows"])
@@ -240,8 +252,13 @@ def _summary(res) -> str:
                 lines.append(f"  spanwise map kz x H at phi={x['phi']:g} e={x['e']:g}: "
                              + (f"FAILED: {x['problem']}" if x.get("problem") else "every point resolved"))
         elif t == "streamwise_map":
+            holes = r.get("holes") or []
             lines.append(f"  streamwise map {r['axes'][0]} x {r['axes'][1]} ({r['type']}): "
-                         + (f"FAILED: {r['problem']}" if r.get("problem") else "every point checked"))
+                         + (f"FAILED: {r['problem']}" if r.get("problem") else
+                            "every other point checked" if holes else "every point checked")
+                         + (f"; {len(holes)} row(s) without a steady state (holes): "
+                            + "; ".join(f"{r['axes'][0]}={h['value']:g}: {h['why']}" for h in holes[:3])
+                            if holes else ""))
         elif t == "transient_growth":
             for x in r[:5]:
                 lines.append(f"  growth    phi={x['phi']:g} e={x['e']:g} H={x['H']:g} kx={x['kx']:g}: G_max = "

@@ -42,7 +42,7 @@ from ..equations.evaluate import linear_terms
 from ..equations.nonlinear import right_hand_side
 from ..equations.walls import wall_residuals
 from ..physics.base_state import USF
-from ..physics.walls import Walls, idealized
+from ..physics.walls import WallPair, Walls, idealized, is_wall_model
 from .bands.discrete import derivative_matrix, domain_violation, dy_values
 from .couette_profile import CouetteProfile, energy_budget      # noqa: F401  (energy_budget: its old home)
 
@@ -80,9 +80,10 @@ class CouetteProblem:
         even = k % 2 == 0
         self.mean_w = np.where(even, 1.0 / (1.0 - np.where(even, k, 0.0) ** 2), 0.0)    # ∫ T_k(2y) dy
         self.spanwise_wall = spanwise_wall
-        # the symmetric states' coefficients: even Chebyshev degrees of φ and T, odd ones of u (``_Step``)
+        # the coefficients Newton solves for (``_Step``): with one model on both walls the symmetric
+        # states' (even Chebyshev degrees of φ and T, odd ones of u); with a model per wall all of them
         self.symmetric = np.concatenate([self.slices[f].start + np.arange(n)[np.arange(n) % 2 == (f == "u")]
-                                         for f, n in self.sizes.items()])
+                                         for f, n in self.sizes.items()]) if walls.symmetric else np.arange(self.size)
         # the trial functions' y-derivatives at the interior nodes, for the Jacobian
         xi = 2.0 * self.yf[self.idx]
         self._at_nodes = {}
@@ -143,13 +144,14 @@ class CouetteProblem:
             wq = {f: self._wall(a[f], s)[0] for f in a}
             wy = {f: self._wall(a[f], s)[1] for f in a}
             wq["v"] = wy["v"] = 0 * wq["u"]
-            res = wall_residuals(self.walls, self.model, self.e, self.H, s, wq, wy)
+            wall = self.walls.at(s)
+            res = wall_residuals(wall, self.model, self.e, self.H, s, wq, wy)
             base = wall_residuals(idealized("flux"), self.model, self.e, self.H, s, wq, wy)
-            if self.walls.idealized:
+            if wall.idealized:
                 rows += [res["u"][None], res["T"][None]]
             else:
                 # the homotopy: λ blends the wall's traction and heat source into the idealized limit
-                u_row = lam * res["u"] + (1 - lam) * s * base["u"] * _slip_scale(self, wq)
+                u_row = lam * res["u"] + (1 - lam) * s * base["u"] * _slip_scale(self, wall, wq)
                 rows += [u_row[None], (lam * res["T"] + (1 - lam) * base["T"])[None]]
         rows.append((self.mean_w @ a["phi"] - self.phi0)[None])
         return np.concatenate(rows, axis=0)
@@ -197,19 +199,20 @@ class CouetteProblem:
         return bad
 
 
-def _slip_scale(problem, wq):
+def _slip_scale(problem, wall, wq):
     """The no-slip row (u − s/2) times s H φ' B is the JJ traction's slip part:
     the homotopy then only fades in the viscous traction f2 u_y (H B without slip)."""
     from ..equations.walls import _B
-    spec = problem.walls.specularity if np.isfinite(problem.walls.specularity) else 1.0
+    spec = wall.specularity if np.isfinite(wall.specularity) else 1.0
     return problem.H * spec * _B(problem.model, wq["phi"])
 
 
 class _Step:
     """The Newton matrix restricted to the symmetric states, factorized once
-    (QR of the row-equilibrated columns): the walls are alike and move at
-    ±1/2, so the state is symmetric (φ, T even, u odd in y) and every step is
-    restricted to those coefficients.  This removes the antisymmetric kernel
+    (QR of the row-equilibrated columns): when the walls are alike and move at
+    ±1/2 the state is symmetric (φ, T even, u odd in y) and every step is
+    restricted to those coefficients (with a model per wall there is no
+    symmetry, and every coefficient is solved for).  This removes the antisymmetric kernel
     the steady Jacobian has wherever an antisymmetric stationary mode is
     neutral (a symmetry-breaking pitchfork of the Couette family), where the
     full matrix is singular; the restricted system is consistent, so its
@@ -246,7 +249,8 @@ def _newton(problem, z, lam, maxiter=25):
         if step is None:
             step = _Step(problem, problem.jacobian(z, lam))
             if step.singular:
-                return z, False, "the Newton matrix is singular on the symmetric states", step
+                return z, False, ("the Newton matrix is singular" + (" on the symmetric states"
+                                                                      if problem.walls.symmetric else "")), step
         dz = step.solve(-r)
         z = z + dz
         bad = problem.violation(z)
@@ -324,7 +328,7 @@ def _kink_note(problem, z) -> str:
     return ""
 
 
-def couette_state(phi, e, H, walls: Walls | None = None, model=None, effects=None, *, N: int = 48,
+def couette_state(phi, e, H, walls: Walls | WallPair | None = None, model=None, effects=None, *, N: int = 48,
                   check: bool = True, start=None) -> CouetteProfile:
     """The steady Couette base state between ``walls`` (module docstring).
 
@@ -336,8 +340,9 @@ def couette_state(phi, e, H, walls: Walls | None = None, model=None, effects=Non
     Raises ``CouetteError`` (a ValueError naming the parameters, with the
     partial continuation) when the continuation cannot reach the walls."""
     walls = idealized("flux") if walls is None else walls
-    if not isinstance(walls, Walls):
-        raise ValueError(f"walls must be sb.johnson_jackson(...) or sb.idealized(...), got {walls!r}")
+    if not is_wall_model(walls):
+        raise ValueError(f"walls must be sb.johnson_jackson(...), sb.idealized(...) or sb.wall_pair(bottom, top), "
+                         f"got {walls!r}")
     N = positive_int("N", N, minimum=16)
     phi, e, H = (float(real_array(n, v)) for n, v in (("phi", phi), ("e", e), ("H", H)))
     problem = CouetteProblem(phi, e, H, N, model, effects, walls)

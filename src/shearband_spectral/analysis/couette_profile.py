@@ -68,9 +68,9 @@ def energy_budget(profile, n: int | None = None) -> dict:
     tau = f["f2"] * np.sqrt(T) * uy
     bulk = float(w @ (f["f5"] * T**1.5))
     walls = profile.walls
-    e_w = 1.0 if walls.idealized else walls.e_w
+    e_w = {s: 1.0 if walls.at(s).idealized else walls.at(s).e_w for s in (-1, 1)}      # a model per wall allowed
     d = dimension_of(model)
-    wall = float(sum(_B(model, P["phi"](np.array([s / 2.0]))[0]) * (d / 2.0) * (1 - e_w**2)
+    wall = float(sum(_B(model, P["phi"](np.array([s / 2.0]))[0]) * (d / 2.0) * (1 - e_w[s]**2)
                      * P["T"](np.array([s / 2.0]))[0] ** 1.5 / H for s in (-1, 1)))
     work = float(w @ tau)            # ∫τ dy = τ (uniform); times the wall speed difference 1
     return {"work": work, "bulk_dissipation": bulk, "wall_dissipation": wall,

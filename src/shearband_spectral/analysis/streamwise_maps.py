@@ -21,8 +21,8 @@ from .._validation import real_array, shown
 from ..physics.base_state import USF
 from ..physics.closures import as_closure
 from ..solvers.solve import critical_layer_N, minimum_N
-from .dominant import dominant
 from .streamwise import KINDS, streamwise_dominant, track
+from .streamwise_base import banding, check_base, grid_floor, is_couette
 
 AXES = ("phi", "e", "H", "kx")
 UNITS = {"phi": "1", "e": "1", "H": "particle diameters", "kx": "1/h (h: channel width)"}
@@ -37,11 +37,18 @@ def _values(name, v):
     return arr
 
 
+def _base_N(state, band) -> int:
+    """The least grid of a row: the banding β's (USF), or the Couette state's
+    degree + 2 (``streamwise_base.grid_floor``); at least 48."""
+    if is_couette(state):
+        return max(grid_floor(state), 48)
+    return max(minimum_N(band.beta or (band.beta_range[0] if band.beta_range else 1)), 48)
+
+
 def row_N(state, kx_max: float) -> int:
-    """Grid for k_x up to ``kx_max``: the banding β at k_x = 0 and twice the
-    critical layer at ``kx_max``; even."""
-    b = dominant(state)
-    n = max(minimum_N(b.beta or (b.beta_range[0] if b.beta_range else 1)), 2 * critical_layer_N(state, kx_max), 48)
+    """Grid for k_x up to ``kx_max``: the banding β at k_x = 0 (the Couette
+    state's degree + 2) and twice the critical layer at ``kx_max``; even."""
+    n = max(_base_N(state, banding(state)), 2 * critical_layer_N(state, kx_max))
     return int(n + n % 2)
 
 
@@ -53,8 +60,7 @@ def point_N(state, kx_values, band=None) -> np.ndarray:
     solve at every point costs N³, and one grid for the whole row spent most
     of a wide channel's time on points that did not need it.  ``band``: the
     state's ``dominant`` result, when the caller has it."""
-    b = dominant(state) if band is None else band
-    base = max(minimum_N(b.beta or (b.beta_range[0] if b.beta_range else 1)), 48)
+    base = _base_N(state, banding(state) if band is None else band)
     kx = np.asarray(kx_values, dtype=float)
     n = np.maximum(base, [2 * critical_layer_N(state, k) for k in kx])
     return (16 * np.ceil(n / 16)).astype(int)
@@ -63,22 +69,29 @@ def point_N(state, kx_values, band=None) -> np.ndarray:
 def growth_row(state, kx_values, N: int | None = None, method: str = "ultraspherical"):
     """(growth, frequency, resolved, N) of the leading mode along a k_x row
     (``N`` per point: the given grid, or ``point_N``); k_x = 0 entries are the
-    exact banding result (L1 over β, N = 0).  Every k_x > 0 gets the whole
+    banding result: for the USF exact (L1 over β, N = 0), about a Couette
+    state the checked least stable mode (``streamwise_base.banding``, its
+    solve's N, resolved when its checks pass).  Every k_x > 0 gets the whole
     spectrum on its screen grid and its leader checked at N and N_check
     (``streamwise_sweep.track``, which says what that guarantees)."""
+    check_base(state, "growth_row")
     kx = np.asarray(kx_values, dtype=float)
     if np.any(kx < 0):
         raise ValueError(f"kx values must be >= 0, got {kx[kx < 0][0]!r}")
+    if N is not None and int(N) < grid_floor(state):
+        raise ValueError(f"N={N} is below the Couette state's degree + 2 ({grid_floor(state)}): its profiles would "
+                         f"be truncated; use N >= {grid_floor(state)}")
     zero = kx == 0
-    band = dominant(state) if N is None or np.any(zero) else None     # once: the grids and the k_x = 0 entries
+    couette = is_couette(state)
+    band = banding(state, method) if N is None or np.any(zero) or couette else None     # once per row
     grid = point_N(state, kx, band) if N is None else np.full(kx.size, int(N))
-    grid[zero] = 0
+    grid[zero] = int(band.N) if couette else 0
     w = np.full(kx.size, np.nan + 0j)
     ok = np.zeros(kx.size, dtype=bool)
     if np.any(zero):
-        w[zero], ok[zero] = band.omega, True
+        w[zero], ok[zero] = band.omega, (band.ok if couette else True)
     for n in np.unique(grid[~zero]):
-        idx = np.nonzero(grid == n)[0]
+        idx = np.nonzero((grid == n) & ~zero)[0]          # a Couette state's k_x = 0 entry has a grid too
         idx = idx[np.argsort(kx[idx])]
         ww, rr = track(state, kx[idx], int(n), method, band=band)
         w[idx], ok[idx] = ww, rr
@@ -99,6 +112,8 @@ class StreamwiseMap:
     N: np.ndarray
     method: str
     model: str = "gdl-disks (d=2)"         # the closure's label
+    walls: str = "idealized"               # the walls' label (about Couette states between Johnson-Jackson walls)
+    notes: list = field(default_factory=list)      # rows without a (converged) steady state
 
     def to_xarray(self):
         import xarray as xr
@@ -116,28 +131,58 @@ class StreamwiseMap:
             coords={k: (k, np.asarray(v), {"long_name": LONG[k], "units": UNITS[k]})
                     for k, v in self.coords.items()})
         ds.attrs.update({f"fixed_{k}": v for k, v in self.fixed.items()})
-        ds.attrs.update(method=self.method, closure=self.model)
+        ds.attrs.update(method=self.method, closure=self.model, walls=self.walls, notes="; ".join(self.notes))
         return ds
 
 
 def streamwise_growth_map(kx, other: str, values, fixed: dict, model=None, effects=None,
                           thermal_wall: str = "neumann", N=None,
-                          method: str = "ultraspherical") -> StreamwiseMap:
+                          method: str = "ultraspherical", walls=None, base_N: int = 48) -> StreamwiseMap:
     """Leading growth on the (k_x, ``other``) grid, ``other`` ∈ {"H", "phi", "e"};
-    ``fixed`` holds the two remaining parameters."""
+    ``fixed`` holds the two remaining parameters.  ``walls``: Johnson–Jackson
+    walls (or a pair): each row is about the resolved steady Couette state
+    of its point, continued from the previous row's; a row without a steady
+    state, or whose state is not converged, is NaN and unresolved, and
+    ``notes`` say why.  ``base_N``: the degree the Couette states start at
+    (raised until they are converged, ``wall_stability.resolved_couette``);
+    a given ``N`` must be at least a state's degree + 2."""
     if other not in ("phi", "e", "H"):
         raise ValueError(f"other must be one of 'phi', 'e', 'H', got {other!r}")
     kx = _values("kx", kx)
     values = _values(other, values)
-    rows = []
+    rows, notes, prev = [], [], None
     for v in values:
         p = {**fixed, other: float(v)}
-        rows.append(growth_row(USF(p["phi"], p["e"], p["H"], model, effects, thermal_wall), kx, N, method))
+        if walls is None or walls.idealized:
+            state = USF(p["phi"], p["e"], p["H"], model, effects, walls.thermal if walls is not None else thermal_wall)
+        else:
+            state, why = _couette_row(p, walls, model, effects, prev, base_N)
+            if why:
+                notes.append(f"{other}={float(v):g}: {why}")
+                rows.append((np.full(kx.size, np.nan), np.full(kx.size, np.nan), np.zeros(kx.size, bool),
+                             np.zeros(kx.size, int)))
+                continue
+            prev = state
+        rows.append(growth_row(state, kx, N, method))
     g = np.array([r[0] for r in rows])
     f = np.array([r[1] for r in rows])
     ok = np.array([r[2] for r in rows])
     return StreamwiseMap((other, "kx"), {other: values, "kx": kx}, dict(fixed), g, f, ok,
-                         np.array([r[3] for r in rows]), method, as_closure(model).label)
+                         np.array([r[3] for r in rows]), method, as_closure(model).label,
+                         "idealized" if walls is None else walls.label(), notes)
+
+
+def _couette_row(p, walls, model, effects, prev, base_N):
+    """(the resolved Couette state of a map row, why there is none)."""
+    from .couette import CouetteError
+    from .wall_stability import resolved_couette
+    try:
+        state = resolved_couette(p["phi"], p["e"], p["H"], walls, model, effects, N=base_N, start=prev)
+    except CouetteError as exc:
+        return None, f"no steady state ({str(exc).split(';')[0]})"
+    if not state.resolved:
+        return None, f"the Couette state is not converged (drift {state.drift:.2g} at N = {state.N})"
+    return state, ""
 
 
 def streamwise_neutral_curve(kx, fixed: dict, H_range=(2.0, 400.0), n_H: int = 24, model=None, effects=None,

@@ -43,7 +43,7 @@ class ChannelProfile:
     n_eval : int, optional
         Points on which the variable coefficients are sampled (default: enough
         for twice the profiles' degree, at least 64).
-    walls : Walls, optional
+    walls : Walls or WallPair, optional
         The wall model the perturbations obey (default: the printed walls,
         no slip and ∂T'/∂y = 0, eq. BCsPerturbed); a Johnson–Jackson base
         state (``analysis.couette``) carries its own.
@@ -57,9 +57,9 @@ class ChannelProfile:
     def __init__(self, phi, u, v, T, e, H, model=None, effects=None, *, steady: bool = False,
                  n_eval: int | None = None, walls=None, spanwise_wall: str = "no-slip"):
         from ..physics.base_state import check_spanwise_wall
-        from ..physics.walls import Walls, idealized
+        from ..physics.walls import idealized, is_wall_model
         self.walls = idealized("neumann") if walls is None else walls
-        if not isinstance(self.walls, Walls):
+        if not is_wall_model(self.walls):
             raise ValueError(f"walls must be a wall model (sb.idealized(...), sb.johnson_jackson(...)), got {walls!r}")
         # the perturbation's thermal wall as the USF names it ("johnson-jackson" for JJ walls)
         self.thermal_wall = self.walls.thermal

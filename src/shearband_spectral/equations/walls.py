@@ -44,6 +44,7 @@ def wall_residuals(walls, model, e, H, s: int, q: dict, qy: dict, spanwise_wall:
     """{"u", "v", "T" (and "w" when ``q`` holds it)}: the residuals of the
     wall at y = s/2 (module docstring) from the wall values ``q`` and
     y-derivatives ``qy`` (arrays broadcast; complex allowed)."""
+    walls = walls.at(s)               # a model per wall (``physics.walls.WallPair``)
     d = dimension_of(model)
     phi, u, T = q["phi"], q["u"], q["T"]
     f = model.evaluate(phi, e)

@@ -1,6 +1,7 @@
 """Wall models: what the walls at y = ±1/2 do to the grains.
 
-``Walls`` names one model for both walls (they move at ±U_w/2):
+``Walls`` names one model for both walls (they move at ±U_w/2); ``wall_pair``
+puts a different one on each (``WallPair``):
 
 ``idealized(thermal="neumann"|"flux")``
     the paper's walls (eq. BCseothoutdimensions): no slip, u = ±1/2, and
@@ -113,6 +114,15 @@ class Walls:
         return self.kind == "idealized"
 
     @property
+    def symmetric(self) -> bool:
+        """One model on both walls: the channel is symmetric under y → −y, u → −u."""
+        return True
+
+    def at(self, s: int) -> "Walls":
+        """The model of the wall at y = s/2 (the same at both)."""
+        return self
+
+    @property
     def no_slip(self) -> bool:
         return self.idealized or (self.specularity == np.inf and not self.variable_specularity)
 
@@ -132,6 +142,64 @@ class Walls:
             return f"idealized(thermal={self.thermal!r})"
         tail = f", variable_specularity=True, mu_w={self.mu_w!r}" if self.variable_specularity else ""
         return f"johnson_jackson(specularity={self.specularity!r}, e_w={self.e_w!r}{tail})"
+
+
+@dataclass(frozen=True)
+class WallPair:
+    """A different wall model at each wall: ``bottom`` at y = −1/2 (moving at
+    −U_w/2), ``top`` at y = +1/2.  At least one of them is a Johnson–Jackson
+    wall (two idealized walls have the USF as their base state, whatever
+    their thermal condition, and are given as one ``idealized``).  The
+    channel then has no y → −y symmetry: its steady state is not symmetric,
+    and neither are its modes.  Build it with ``wall_pair``."""
+
+    bottom: Walls
+    top: Walls
+
+    def __post_init__(self):
+        for name in ("bottom", "top"):
+            w = getattr(self, name)
+            if not isinstance(w, Walls):
+                raise ValueError(f"{name} must be a wall model (sb.idealized(...) or sb.johnson_jackson(...)), "
+                                 f"got {shown(w)!r}")
+        if self.bottom.idealized and self.top.idealized:
+            raise ValueError(f"two idealized walls ({self.bottom!r}, {self.top!r}) keep the USF as the base state: "
+                             "give one wall model for both (sb.idealized('neumann') or sb.idealized('flux')); a pair "
+                             "needs at least one Johnson-Jackson wall")
+
+    kind = "johnson-jackson"
+    thermal = "johnson-jackson"
+    idealized = False
+    symmetric = False
+
+    def at(self, s: int) -> Walls:
+        """The model of the wall at y = s/2 (s = −1: bottom, +1: top)."""
+        return self.bottom if s < 0 else self.top
+
+    @property
+    def no_slip(self) -> bool:
+        return self.bottom.no_slip and self.top.no_slip
+
+    def label(self) -> str:
+        return f"bottom (y = -1/2): {self.bottom.label()}; top (y = +1/2): {self.top.label()}"
+
+    def spec(self) -> dict:
+        return {"kind": "pair", "bottom": self.bottom.spec(), "top": self.top.spec()}
+
+    def __repr__(self) -> str:
+        return f"wall_pair(bottom={self.bottom!r}, top={self.top!r})"
+
+
+def wall_pair(bottom: Walls, top: Walls):
+    """The walls of a channel with a model per wall: ``bottom`` at y = −1/2,
+    ``top`` at y = +1/2 (``WallPair``).  The same model twice is that model."""
+    pair = WallPair(bottom, top)
+    return bottom if bottom == top else pair
+
+
+def is_wall_model(walls) -> bool:
+    """Whether ``walls`` is a wall model: one for both walls, or a pair."""
+    return isinstance(walls, (Walls, WallPair))
 
 
 def idealized(thermal: str = "neumann") -> Walls:

@@ -270,4 +270,5 @@ ANALYSES = {
 
 # what Johnson-Jackson walls allow: the analyses about any steady base state (streamwise_dominant: its k_x
 # sweep is valid about any x-independent steady state; analysis.streamwise_base holds what differs)
-WALL_ANALYSES = ("spectrum", "eigenfunctions", "dominant", "couette", "walls_map", "simulate", "streamwise_dominant")
+WALL_ANALYSES = ("spectrum", "eigenfunctions", "dominant", "couette", "walls_map", "simulate", "streamwise_dominant",
+                 "streamwise_map")

@@ -307,6 +307,10 @@ def load_scene(source) -> Scene:
             problems.append(((*where,), f"needs the uniform shear flow (closed-form L1, USF-only machinery), but "
                              f"with Johnson-Jackson walls (model.walls) the base state is the non-uniform Couette "
                              f"state; with these walls use {', '.join(WALL_ANALYSES)}"))
+        if entry.kind == "walls_map" and model.jj and model.walls.pair and \
+                getattr(entry.options, "plane", None) == "specularity-e_w":
+            problems.append(((*where,), "the plane specularity-e_w sweeps one model on both walls; model.walls "
+                             "has a model per wall (bottom, top): use plane H-phi"))
         if entry.kind == "walls_map" and not model.jj:
             problems.append(((*where,), "needs Johnson-Jackson walls in model.walls (kind: johnson-jackson); "
                              "with idealized walls the k_x = 0 growth map is growth_rate_map"))

@@ -89,20 +89,18 @@ CUSTOM_FUNCTIONS = ("f1", "f2", "f3", "f4", "f4h", "f5", "f5u")
 WALL_KINDS = ("idealized", "johnson-jackson")
 
 
-class WallsSpec(_Strict):
-    """The walls (``physics.walls``): ``idealized`` (the paper's, with
+class WallSpec(_Strict):
+    """One wall model (``physics.walls``): ``idealized`` (the paper's, with
     ``model.thermal_wall``) or ``johnson-jackson`` with a specularity in
     (0, 1] (or inf: no slip) and a wall restitution e_w in (0, 1], optionally
     Li & Benyahia's variable specularity (``variable_specularity: true`` with
-    the friction coefficient ``mu_w``).  ``N``: the Chebyshev degree the
-    steady Couette state starts at (raised until it is converged)."""
+    the friction coefficient ``mu_w``)."""
 
     kind: Literal["idealized", "johnson-jackson"] = "johnson-jackson"
     specularity: float | None = None
     e_w: float | None = None
     variable_specularity: bool = False
     mu_w: PositiveFloat | None = None
-    N: Annotated[int, Field(ge=16, le=512)] = 48
 
     @field_validator("specularity")
     @classmethod
@@ -134,15 +132,69 @@ class WallsSpec(_Strict):
         self.build()          # the ranges, named, from the physics
         return self
 
-    def build(self):
+    def build(self, thermal: str = "neumann"):
         from ..physics.walls import idealized, johnson_jackson
         if self.kind == "idealized":
-            return idealized()
+            return idealized(thermal)
         return johnson_jackson(self.specularity, self.e_w, variable_specularity=self.variable_specularity,
                                mu_w=self.mu_w)
 
+    def wall_spec(self) -> dict:
+        return {"kind": self.kind, "specularity": None if self.specularity is None else float(self.specularity),
+                "e_w": None if self.e_w is None else float(self.e_w),
+                "variable_specularity": bool(self.variable_specularity), "mu_w": self.mu_w}
+
+
+class WallsSpec(WallSpec):
+    """The walls: one model for both (the fields of ``WallSpec``), or a model
+    per wall (``bottom`` at y = −1/2 and ``top`` at y = +1/2, each a
+    ``WallSpec``; at least one Johnson–Jackson; an idealized wall in a pair
+    has zero heat flux).  ``N``: the Chebyshev degree the steady Couette state
+    starts at (raised until it is converged)."""
+
+    kind: Literal["idealized", "johnson-jackson", "pair"] = "johnson-jackson"
+    bottom: WallSpec | None = None
+    top: WallSpec | None = None
+    N: Annotated[int, Field(ge=16, le=512)] = 48
+
+    @model_validator(mode="before")
+    @classmethod
+    def _pair_or_one(cls, data):
+        if isinstance(data, dict) and ("bottom" in data or "top" in data or data.get("kind") == "pair"):
+            if "bottom" not in data or "top" not in data:
+                raise ValueError("a model per wall needs both bottom (y = -1/2) and top (y = +1/2)")
+            one = sorted(k for k in data if k not in ("bottom", "top", "N", "kind"))
+            if one:
+                raise ValueError(f"{one} describe one model for both walls: with bottom and top, give them inside "
+                                 "each of those")
+            return {**data, "kind": "pair"}
+        return data
+
+    @model_validator(mode="after")
+    def _physical(self):
+        if self.kind == "pair":
+            self.build()        # two idealized walls refused, named, from the physics
+            return self
+        return WallSpec._physical(self)
+
+    @property
+    def pair(self) -> bool:
+        return self.kind == "pair"
+
+    @property
+    def kind_of_channel(self) -> str:
+        return "johnson-jackson" if self.pair else self.kind
+
+    def build(self, thermal: str = "neumann"):
+        from ..physics.walls import wall_pair
+        if self.pair:
+            return wall_pair(self.bottom.build("flux"), self.top.build("flux"))
+        return WallSpec.build(self, thermal)
+
     def task_spec(self) -> dict | None:
         """What the tasks get (None for idealized walls: the USF, as without ``walls``)."""
+        if self.pair:
+            return {"pair": {"bottom": self.bottom.wall_spec(), "top": self.top.wall_spec()}, "N": int(self.N)}
         if self.kind == "idealized":
             return None
         return {"specularity": float(self.specularity), "e_w": float(self.e_w),
@@ -186,7 +238,7 @@ class ModelSpec(_Strict):
     @property
     def jj(self) -> bool:
         """Johnson–Jackson walls: every task's state is the steady Couette state."""
-        return self.walls is not None and self.walls.kind == "johnson-jackson"
+        return self.walls is not None and self.walls.kind_of_channel == "johnson-jackson"
 
     def closure_spec(self) -> dict:
         """``{"closure": name, **options}``: what ``physics.closures.as_closure`` builds."""

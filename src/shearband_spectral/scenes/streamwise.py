@@ -14,6 +14,7 @@ import warnings
 
 import numpy as np
 
+from ..analysis.couette import CouetteError
 from ..analysis.streamwise import KINDS, streamwise_dominant
 from ..analysis.streamwise_maps import growth_row, winner_point
 from ..physics.base_state import USF
@@ -71,11 +72,28 @@ def streamwise_task(model, phi, e, H, kx_max, n_kx, N, method, picture=True):
 
 
 def map_row_task(model, fixed, other, value, kx_values, N, method):
-    """One row of a (k_x, ·) growth map."""
+    """One row of a (k_x, ·) growth map.  Between Johnson–Jackson walls a row
+    without a steady state, or with one that is not converged, is a marked
+    hole (NaN, ``hole`` says why), as in the walls map."""
     p = {**fixed, other: value}
-    g, f, ok, n = growth_row(_state(model, p["phi"], p["e"], p["H"]), kx_values, N, method)
+    try:
+        state = _state(model, p["phi"], p["e"], p["H"])
+    except CouetteError as exc:
+        return _hole_row(value, kx_values, method, f"no steady state ({str(exc).split(';')[0]})")
+    if not isinstance(state, USF):
+        from .walls import base_problem
+        why = base_problem(state)
+        if why:
+            return _hole_row(value, kx_values, method, why)
+    g, f, ok, n = growth_row(state, kx_values, N, method)
     return {"value": value, "growth": np.where(ok, g, np.nan).tolist(), "frequency": np.where(ok, f, np.nan).tolist(),
-            "resolved": ok.tolist(), "N": [int(x) for x in n], "method": method}
+            "resolved": ok.tolist(), "N": [int(x) for x in n], "method": method, "hole": ""}
+
+
+def _hole_row(value, kx_values, method, why):
+    n = len(kx_values)
+    return {"value": value, "growth": [np.nan] * n, "frequency": [np.nan] * n, "resolved": [False] * n, "N": [0] * n,
+            "method": method, "hole": why}
 
 
 def winner_task(model, phi, e, H, kx_max, n_kx, N, method):
@@ -118,13 +136,17 @@ def assemble(kind, parts, params):
     axes = [a for a in ("phi", "e", "H", "kx") if params.is_sweep(a)]
     if "kx" in axes:
         other = [a for a in axes if a != "kx"][0]
+        holes = [{"value": p["value"], "why": p["hole"]} for p in parts if p.get("hole")]
+        unresolved = any(not all(p["resolved"]) for p in parts if not p.get("hole"))
         return {"type": "growth", "axes": [other, "kx"], other: params.values(other), "kx": params.values("kx"),
+                "holes": holes,
                 "fixed": {a: params.values(a)[0] for a in ("phi", "e", "H") if a != other},
                 "growth_rate": [p["growth"] for p in parts], "frequency": [p["frequency"] for p in parts],
                 "resolved": [p["resolved"] for p in parts], "N": [p["N"] for p in parts],
                 "method": parts[0]["method"] if parts else None, "crosscheck": None, "missing": 0,
-                "crosscheck_ok": all(all(p["resolved"]) for p in parts),
-                "problem": "" if all(all(p["resolved"]) for p in parts) else
+                # rows without a steady state are marked holes, not failed checks (as in the walls map)
+                "crosscheck_ok": not unresolved,
+                "problem": "" if not unresolved else
                 "some points had no resolved leading mode (NaN in the map; increase N)"}
     a, b = axes
     va, vb = params.values(a), params.values(b)
@@ -224,7 +246,8 @@ def map_figure(res):
     fig, ax = plt.subplots(figsize=(7.5, 5.2))
     a, b = res["axes"]
     A, Bv = np.array(res[a], float), np.array(res[b], float)
-    la, lb = _log_axis(A), _log_axis(Bv) or b == "kx"
+    # k_x on a log axis (its grids are mostly log-spaced), unless the row includes k_x = 0 itself
+    la, lb = _log_axis(A), _log_axis(Bv) or (b == "kx" and Bv.min() > 0)
     ex, ey = _edges(Bv, lb), _edges(A, la)
     handles = []
     ax.set_facecolor("0.6")                       # cells without a resolved mode show the background
@@ -240,7 +263,9 @@ def map_figure(res):
         cb.set_ticks(_norm_ticks(norm))
         cb.ax.yaxis.set_major_formatter(FuncFormatter(lambda v, _: "0" if v == 0 else f"{v:.2g}".replace("-", "\u2212")))
         cb.ax.minorticks_off()
-        if np.any(~np.array(res["resolved"], bool)):
+        if res.get("holes"):
+            handles.append(Patch(color="0.6", label="no resolved leading mode, or no steady state (holes)"))
+        elif np.any(~np.array(res["resolved"], bool)):
             handles.append(Patch(color="0.6", label="no resolved leading mode at this N"))
         title = "leading growth rate over the streamwise wavenumber"
     else:
@@ -276,6 +301,9 @@ def _write_map(stem, res, formats):
             checked = np.array(res["checked"]).ravel()
         else:
             checked = cols["resolved"] = np.array(res["resolved"]).ravel()
+            if res.get("holes"):           # rows without a (converged) steady state: say so on every such row
+                why = {float(h["value"]): h["why"] for h in res["holes"]}
+                cols["note"] = np.array([why.get(float(v), "") for v in A.ravel()], dtype=object)
         # one row per point: its own grid and check (a growth point without a resolved mode is not verified)
         status = status_columns([{"method": res["method"], "N": int(n), "crosscheck_ok": bool(c)} for n, c in
                                  zip(np.array(res["N"]).ravel(), checked)])

@@ -24,7 +24,7 @@ import numpy as np
 
 from ..analysis.couette import CouetteError, energy_budget
 from ..analysis.wall_stability import DRIFT_TOL, balanced_restitution, growth_map, leading_mode, resolved_couette
-from ..physics.walls import johnson_jackson
+from ..physics.walls import idealized, johnson_jackson, wall_pair
 from .outputs import save_figure, write_csv
 from .plot_common import LABEL, at, plt_, status_columns
 
@@ -35,10 +35,23 @@ HOLES = ("no steady state", "base state unresolved")
 
 
 def walls_of(spec: dict, specularity=None, e_w=None):
+    """The task's walls: one Johnson–Jackson model (its specularity and e_w
+    replaced when given: the wall-parameter plane), or a model per wall."""
     w = spec["walls"]
+    if "pair" in w:
+        if specularity is not None or e_w is not None:
+            raise ValueError("the wall-parameter plane sweeps one model on both walls; model.walls has a model "
+                             "per wall (bottom, top)")
+        return wall_pair(*(_one_wall(w["pair"][side]) for side in ("bottom", "top")))
     return johnson_jackson(w["specularity"] if specularity is None else specularity,
                            w["e_w"] if e_w is None else e_w, variable_specularity=w["variable_specularity"],
                            mu_w=w["mu_w"])
+
+
+def _one_wall(w: dict):
+    if w["kind"] == "idealized":
+        return idealized("flux")
+    return johnson_jackson(w["specularity"], w["e_w"], variable_specularity=w["variable_specularity"], mu_w=w["mu_w"])
 
 
 def couette_of(spec: dict, phi, e, H, specularity=None, e_w=None):
@@ -124,7 +137,7 @@ def couette_task(model, phi, e, H, points):
            "residual": float(prof.residual), "drift": float(prof.drift), "energy_budget": budget,
            **base_info(prof), "method": "newton", "N": int(prof.N), "crosscheck": float(prof.drift),
            "crosscheck_ok": bool(prof.resolved and budget_ok), "missing": 0}
-    if not prof.walls.idealized:
+    if not prof.walls.idealized and prof.walls.symmetric:
         out["balanced_e_w"] = balanced_restitution(phi, e, prof.walls.specularity, prof.model) \
             if np.isfinite(prof.walls.specularity) and not prof.walls.variable_specularity else None
     out["problem"] = join(base_problem(prof), "" if budget_ok else
@@ -148,8 +161,10 @@ def walls_map_task(model, plane, points):
     return {"plane": plane, "rows": out, "walls": walls_of(model).label(),
             "closure_spec": {k: v for k, v in model.items() if k not in MODEL_KEYS}, "method": "ultraspherical",
             "N": max([r.get("N") or 0 for r in out]), "crosscheck": None, "missing": 0, "crosscheck_ok": not failed,
-            "problem": "; ".join(f"phi={r['phi']:g} H={r['H']:g} specularity={r['specularity']:g} e_w={r['e_w']:g}: "
-                                 f"{r['status']}" for r in failed)}
+            "problem": "; ".join(f"phi={r['phi']:g} H={r['H']:g}"
+                                 + ("" if r["specularity"] is None else
+                                    f" specularity={r['specularity']:g} e_w={r['e_w']:g}")
+                                 + f": {r['status']}" for r in failed)}
 
 
 TASKS = {"couette_task": couette_task, "walls_map_task": walls_map_task}
@@ -167,7 +182,8 @@ def plan(kind, o, params, model, points):
     w = model["walls"]
     if o.plane == "H-phi":
         for j, phi in enumerate(params.values("phi")):
-            pts = [(phi, params.values("e")[0], H, w["specularity"], w["e_w"]) for H in params.values("H")]
+            # a model per wall has no single (specularity, e_w): None, and walls_of builds the pair
+            pts = [(phi, params.values("e")[0], H, w.get("specularity"), w.get("e_w")) for H in params.values("H")]
             jobs.append((f"r{j:05d}", ("walls_map_task", dict(model=mdl, plane=o.plane, points=pts))))
     else:
         (p, e, H), = seen
@@ -197,6 +213,15 @@ def _fixed(rows, plane):
 
 # ----------------------------------------------------------------------------- outputs
 
+ROUND_OFF = 1e-12       # a slip or wall flux this small is the round-off of a zero (a no-slip or adiabatic wall)
+
+
+def _shown(x, fmt="+.4g") -> str:
+    """A wall value for a label: 0 where it is the round-off of an exact zero (|x| < ROUND_OFF; the slip
+    and the flux are O(1) in these units)."""
+    return "0" if abs(x) < ROUND_OFF else format(x, fmt)
+
+
 def couette_figure(r):
     plt = plt_()
     fig, axes = plt.subplots(1, 3, figsize=(12, 4.3), sharey=True)
@@ -214,7 +239,7 @@ def couette_figure(r):
     for s, slip in zip((-1, 1), r["slip"]):
         ax.plot([s / 2.0], [s / 2.0], "ks", ms=6)
         ax.plot([s / 2.0 + slip], [s / 2.0], "o", color="tab:red", ms=6)
-        ax.annotate(f"slip {slip:+.3g}", (s / 2.0 + slip, s / 2.0), textcoords="offset points",
+        ax.annotate(f"slip {_shown(slip, '+.3g')}", (s / 2.0 + slip, s / 2.0), textcoords="offset points",
                     xytext=(8 if s < 0 else -70, 6 if s < 0 else -14), fontsize=8, color="tab:red")
     ax.plot([], [], "ks", label=r"wall speed $\pm 1/2$")
     ax.plot([], [], "o", color="tab:red", label="grain velocity at the wall")
@@ -223,7 +248,7 @@ def couette_figure(r):
     flux = r["wall_flux"]
     b = r["energy_budget"]
     fig.suptitle(f"steady Couette state, {at({k: r[k] for k in ('phi', 'e', 'H')})}; {r['walls']}\n"
-                 f"heat flux into the grains at the walls {flux[0]:+.4g} (lower), {flux[1]:+.4g} (upper; units of "
+                 f"heat flux into the grains at the walls {_shown(flux[0])} (lower), {_shown(flux[1])} (upper; units of "
                  f"$\\rho_p U_w^3/H^4$); "
                  f"energy balance error {b['relative_error']:.1e}, drift {r['drift']:.1e} (N = {r['N']})",
                  fontsize=9)
