@@ -96,23 +96,17 @@ def _replace_rows(rows: list, prefix: str, note: str):
     atomic_write_text(OUT, "\n".join(keep) + "\n")
 
 
-def _map_point(args):
+def _map_row(args):
+    """One row of the (H, φ0) map at fixed φ0: the library's ``growth_map``
+    (each state continued from the previous width, resolved to a drift of
+    1e-8, its leading mode solved with the resolution check and the
+    cross-check against the second discretization)."""
+    from shearband_spectral.analysis.wall_stability import growth_map
     import shearband_spectral as sb
-    H, phi = args
-    from shearband_spectral.analysis.couette import CouetteError
-    try:
-        c = sb.couette_state(phi, 0.6, H, walls=sb.johnson_jackson(0.5, 0.9), N=32, check=False)
-    except CouetteError:
-        return np.nan                   # no steady state reached: counted, not timed away
-    from shearband_spectral.solvers.solve import UnresolvedModesError
-    import warnings
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore", sb.CrossCheckWarning)
-        try:
-            w = sb.solve(c, 32, k=4, target=1e-4, crosscheck=False).eigenvalues
-        except UnresolvedModesError:    # refused: a less stable mode needs a finer grid than it may refine to
-            return np.inf
-    return w[0].real if w.size else np.inf          # inf: no mode resolved at N = 32 (wide channels' wall layers)
+    phi, Hs = args
+    walls = sb.johnson_jackson(0.5, 0.9)
+    rows = growth_map([(phi, 0.6, H, None) for H in Hs], lambda _: walls, N=32)
+    return [np.nan if r["omega"] is None else (r["omega"].real if r["ok"] else np.inf) for r in rows]
 
 
 def main(argv=None):
@@ -168,15 +162,16 @@ def main(argv=None):
     rows.append(("its checked stability solve, N = 64 (resolution check + collocation cross-check)",
                  f"{t_solve:.2f} s", "—"))
     m = 10 if a.quick else a.map_size
-    pts = [(H, phi) for H in np.geomspace(5, 80, m) for phi in np.linspace(0.1, 0.6, m)]
+    Hs = np.geomspace(5, 80, m)
     t0 = time.perf_counter()
     with ProcessPoolExecutor(2) as pool:
-        growth = np.array(list(pool.map(_map_point, pts, chunksize=max(1, len(pts) // 40))))
+        growth = np.array(list(pool.map(_map_row, [(phi, Hs) for phi in np.linspace(0.1, 0.6, m)])))
     t_map = time.perf_counter() - t0
     rows.append((f"{m} × {m} (H, φ0) map of the leading k_x = 0 growth with JJ(0.5, 0.9) walls, e = 0.6, "
-                 "2 workers (N = 32; the state's drift check and the second-method cross-check off, the resolution check on: a timing, not a record)",
+                 "2 workers, one row of widths per task (``growth_map``: each state continued from the previous "
+                 "width, resolved, its leading mode with the resolution check and the cross-check)",
                  f"{t_map:.0f} s ({int(np.isnan(growth).sum())} points without a steady state, "
-                 f"{int(np.isinf(growth).sum())} with no mode resolved at N = 32 or refused, "
+                 f"{int(np.isinf(growth).sum())} whose checks failed, "
                  f"{int((np.isfinite(growth) & (growth > 0)).sum())} unstable; "
                  f"{t_map * 2500 / (m * m):.0f} s scaled to 50 × 50)", "≤ 60 s (50 × 50)"))
     lines = [f"# Physics benchmark\n\n`python benchmarks/physics.py` on {platform.machine()} ({os.cpu_count()} cores), "

@@ -132,6 +132,12 @@ def _streamwise(data) -> str:
     return "" if s is None else sw.render_section(s, data)
 
 
+def _more() -> str:
+    """The sections of scripts/walls_pair_report.py and scripts/walls_wjs_report.py, when they have been run."""
+    import walls_pair_record as pr
+    return pr.pairs_section() + pr.wjs_section()
+
+
 def render(data) -> str:
     crit = _crit(data)
     c = lambda w, p: crit.get(w, {}).get(p, {}).get("H_c")   # noqa: E731
@@ -308,7 +314,19 @@ stable side. That is a hypothesis, not a computation.
   section. Its growth-rate maximum in H, if it has one, lies beyond the same limit.
 
 {_streamwise(data)}
-## What is checked (tests/test_walls.py, tests/test_walls_operator.py, tests/test_walls_streamwise.py, tests/test_li_benyahia.py)
+{_more()}
+## What is checked (tests/test_walls.py, tests/test_walls_operator.py, tests/test_walls_streamwise.py, tests/test_wall_pair.py, tests/test_li_benyahia.py)
+
+- **A different wall at each side.** Swapping the walls gives the reflected state (φ(−y), −u(−y), T(−y)) from two
+  independent Newton solves, to 1e-12, with the slips and fluxes exchanged; the two states' spectra are equal at
+  k_x = 0 and complex conjugate at k_x = 0.7, to 1e-10 of the rate scale. The energy balance holds with each
+  wall's own e_w. An idealized wall facing JJ(∞, 1) gives the USF to 1e-12. The operator's bulk and boundary rows
+  equal the complex-step Jacobians about an asymmetric state, and Dedalus agrees with the in-house paths there
+  (a symmetric state could not tell wall rows put on the wrong wall: the mirrored operator has the same
+  spectrum). The time-stepper decays at the eigenvalue to 1e-4 and its Jacobian has the spectrum of `solve`.
+- **Maps over k_x.** `streamwise_growth_map(..., walls=)` equals the brute-force QZ leader at every resolved
+  k_x > 0, and its k_x = 0 entry the checked least stable mode; a row without a steady state is a NaN row with
+  its reason.
 
 - **Limits.** JJ(∞, 1), no slip and no wall dissipation, is the USF to 1e-12. Its H_c is the closed form of
   eq. criteria within the root-finder's bound: Brent's tolerance (1e-10 relative) plus the growth rate's

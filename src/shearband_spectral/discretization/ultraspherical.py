@@ -108,6 +108,38 @@ def _multiplication_dense(M, Mp, K, a, lam):
     return sp.csr_matrix(b1[:M, :M])
 
 
+# the operators of T_0 … T_K at size M are kept when they hold at most this many numbers (64 MB)
+BASIS_LIMIT = 8_000_000
+
+
+@lru_cache(maxsize=8)
+def _chebyshev_products(M: int, lam: int, K: int) -> np.ndarray:
+    """The (K + 1, M, M) operators of multiplication by T_k(2y), k ≤ K, in
+    C^(λ): T_{k+1} = 2x T_k − T_{k−1} on the Jacobi operator X at size
+    M + K + 1, where the truncated X reproduces each exact product (bandwidth
+    k ≤ K) in the leading M × M block, then cut — the whole basis for the cost
+    of one Clenshaw recurrence.  Read-only."""
+    Mp = M + K + 1
+    n = np.arange(Mp)
+    sub = (n[:-1] + 1.0) / (2.0 * (n[:-1] + lam))            # X[i+1, i]
+    sup = (n[1:] + 2.0 * lam - 1.0) / (2.0 * (n[1:] + lam))  # X[i−1, i]
+
+    def times_x(B):
+        out = np.zeros_like(B)
+        out[1:] = sub[:, None] * B[:-1]
+        out[:-1] += sup[:, None] * B[1:]
+        return out
+
+    out = np.empty((K + 1, M, M))
+    prev, cur = None, np.eye(Mp)
+    for k in range(K + 1):
+        out[k] = cur[:M, :M]
+        nxt = times_x(cur) if k == 0 else 2.0 * times_x(cur) - prev
+        prev, cur = cur, nxt
+    out.setflags(write=False)
+    return out
+
+
 def multiplication(M: int, coefficients, lam: int) -> sp.csr_matrix:
     """Multiplication by c(y) = Σ a_k T_k(2y) acting on C^(λ) coefficients
     (λ ≥ 1), M × M, exact in every row for a polynomial of degree < M.
@@ -124,6 +156,11 @@ def multiplication(M: int, coefficients, lam: int) -> sp.csr_matrix:
     if K == 0:
         return (a_T[0] * sp.identity(M, format="csr", dtype=a_T.dtype)).tocsr()
     Mp = M + K + 1
+    Kb = 16 * (K // 16 + 1) - 1            # the cached basis in steps of 16 degrees (few bases per grid)
+    if (Kb + 1) * M * M <= BASIS_LIMIT:
+        # c(X) = Σ a_k T_k(X): linear in the coefficients, so one contraction with the cached products
+        # (a banded state's assembly spent most of its time in one recurrence per coefficient)
+        return sp.csr_matrix(np.tensordot(a_T, _chebyshev_products(M, lam, Kb)[: K + 1], axes=(0, 0)))
     a = convert(K + 2 * lam + 1, 0, lam)[: K + 1, : K + 1] @ a_T      # C^(λ) coefficients of c (same degree)
     if Mp <= DENSE_CLENSHAW:
         return _multiplication_dense(M, Mp, K, a, lam)

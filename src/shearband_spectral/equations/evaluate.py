@@ -132,7 +132,22 @@ def _as_coefficient(c):
 def linear_terms(state, n: int | None = None, spanwise: bool = False) -> tuple[LinearTerm, ...]:
     """The linear operator about ``state`` (eq. Loperator for the USF at
     k_x = 0), piece by named piece; switched-off terms are absent.
-    ``spanwise``: with the spanwise velocity w' and the k_z powers (d = 3)."""
+    ``spanwise``: with the spanwise velocity w' and the k_z powers (d = 3).
+
+    About a ``ChannelProfile`` the result is kept on the state, per (n,
+    spanwise): one checked solve builds four discretizations about the same
+    state (two grids, two methods), and the terms do not depend on the grid.
+    A profile is not changed after it is built (its fields are the state)."""
+    if hasattr(state, "profiles"):
+        kept = state.__dict__.setdefault("_linear_terms", {})
+        key = (n, bool(spanwise))
+        if key not in kept:
+            kept[key] = _linear_terms(state, n, spanwise)
+        return kept[key]
+    return _linear_terms(state, n, spanwise)
+
+
+def _linear_terms(state, n, spanwise) -> tuple[LinearTerm, ...]:
     y, vals = base_values(state, n)
     n = len(y) - 1
     inv_H2 = float(vals[-1]) ** -2
