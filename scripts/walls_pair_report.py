@@ -53,6 +53,23 @@ def critical(args):
             "seconds": time.perf_counter() - t0}
 
 
+def widest(args):
+    """``streamwise_dominant`` at the widest width of a pair's critical-width scan (every k_x resolved,
+    the winner cross-checked): what grows there, if the k_x = 0 mode does not."""
+    import warnings
+    import shearband_spectral as sb
+    from shearband_spectral.analysis.wall_stability import resolved_couette
+    name, phi, H = args
+    st = resolved_couette(phi, E, H, walls_of(name))
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        r = sb.streamwise_dominant(st, kx_max=1.0, n_kx=64)
+    return {"pair": name, "phi": phi, "H": H, "kind": r.kind, "omega": [float(r.omega.real), float(r.omega.imag)],
+            "kx": float(r.kx), "k0": float(r.banding.omega.real), "ok": bool(r.ok),
+            "phase_speed": None if np.isnan(r.phase_speed) else float(r.phase_speed),
+            "phi_max": float(st.fields["phi"].max())}
+
+
 def picture(name):
     import shearband_spectral as sb
     from shearband_spectral.analysis.couette import energy_budget
@@ -108,11 +125,19 @@ def figure(data, path):
     for name in PAIRS:
         pts = [(r["phi"], r["H_c"]) for r in data["critical"] if r["pair"] == name and r["H_c"]]
         if pts:
-            ax.plot(*zip(*pts), "-", color=colours[name], marker="o", label=name)
+            ax.plot(*zip(*pts), "-", color=colours[name], marker="o", label=f"{name}: $H_c$")
+        # no H_c: the widest width of the scan with a steady state (the next one, 1.2x wider, had none)
+        ends = [(r["phi"], r["scan"][-1][0]) for r in data["critical"] if r["pair"] == name and not r["H_c"]
+                and r["scan"]]
+        if ends:
+            ax.plot(*zip(*ends), "--", color=colours[name], marker="o", mfc="none",
+                    label=f"{name}: widest steady state (stable at $k_x = 0$)")
     ax.set_xlabel(r"mean solid fraction $\phi_0$")
-    ax.set_ylabel(r"critical width $H_c$ (particle diameters)")
-    ax.set_title("critical width (missing: no steady state first)", fontsize=10)
-    ax.legend(fontsize=7)
+    ax.set_ylabel(r"width $H$ (particle diameters)")
+    ax.set_title("critical widths, and where the pairs' states end", fontsize=10)
+    top = max(line.get_ydata().max() for line in ax.get_lines())
+    ax.set_ylim(0, 1.75 * top)                   # room above the curves for the legend
+    ax.legend(fontsize=6.5, loc="upper right")
     fig.suptitle(r"a different wall at each side (source JJ(0.5, $e_w$ = 0.95), sink JJ(0.5, $e_w$ = 0.7), "
                  f"idealized: no slip, zero heat flux); gdl-disks (d=2), e = {E:g}", fontsize=10)
     fig.tight_layout()
@@ -138,7 +163,9 @@ def main():
     with ProcessPoolExecutor(2) as pool:
         crit = list(pool.map(critical, [(n, p) for n in PAIRS for p in PHIS]))
         pics = list(pool.map(picture, PAIRS))
-    data = {"closure": "gdl-disks", "e": E, "picture": list(PICTURE), "critical": crit, "pictures": pics,
+        last = [(r["pair"], r["phi"], r["scan"][-1][0]) for r in crit if r["phi"] == PHIS[0] and r["scan"]]
+        wide = list(pool.map(widest, last))
+    data = {"closure": "gdl-disks", "e": E, "picture": list(PICTURE), "critical": crit, "pictures": pics, "widest": wide,
             "reference": _reference(), "seconds": time.perf_counter() - t0, "version": sb.__version__}
     from shearband_spectral._io import atomic_write_text, write_json
     write_json(DATA, data)

@@ -178,3 +178,20 @@ def test_cli_runs_a_pair_and_exits_2_on_a_bad_one(tmp_path):
     r = shearband(["run", "bad.yaml", "--out", "badout"], cwd=tmp_path)
     assert r.returncode == 2 and "two idealized walls" in r.stderr, (r.stdout, r.stderr)
     assert not (tmp_path / "badout").exists()
+
+
+def test_a_scene_solves_oblique_perturbations_about_a_sphere_couette_state(tmp_path):
+    """k_z ≠ 0 between Johnson–Jackson walls (spheres): the scene's spectrum
+    is the Python solve about the same Couette state, cross-checked."""
+    from shearband_spectral.scenes.runner import run_scene
+    scene = {"name": "kz", "model": {"closure": "gd99-spheres", "walls": {"specularity": 0.5, "e_w": 0.9, "N": 32}},
+             "parameters": {"phi": 0.25, "e": 0.6, "H": 10.0},
+             "analyses": [{"spectrum": {"N": 40, "parameters": {"phi": 0.25, "e": 0.6, "H": 10.0, "kx": 0.6,
+                                                                 "kz": 0.8}}}]}
+    res = run_scene(scene, tmp_path / "out")
+    assert res.ok, res.failed
+    r = res.analyses[0]["results"][0]
+    p = sb.couette_state(0.25, 0.6, 10.0, walls=sb.johnson_jackson(0.5, 0.9), model=sb.closure("gd99-spheres"), N=32)
+    lead = sb.solve(p, 40, kx=0.6, kz=0.8).eigenvalues[0]
+    assert r["kz"] == 0.8 and r["crosscheck_ok"]
+    assert complex(r["eigenvalues"][0]["re"], r["eigenvalues"][0]["im"]) == pytest.approx(lead, rel=1e-12)

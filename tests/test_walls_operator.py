@@ -189,3 +189,101 @@ def test_a_couette_state_that_reaches_the_freezing_kink_is_refused_with_the_reas
     with pytest.raises(sb.CouetteError, match=r"phi_f = 0\.69") as info:
         sb.couette_state(0.5, 0.6, 50.0, walls=sb.johnson_jackson(1.0, 1.0), N=48)
     assert info.value.partial.lam[-1] > 0.5
+
+
+# ---- three dimensions about a sphere Couette state: w' and k_z -------------------------
+
+SPHERE_WALLS = {"jj": sb.johnson_jackson(0.5, 0.9),
+                "pair": sb.wall_pair(sb.johnson_jackson(0.5, 0.97), sb.johnson_jackson(0.5, 0.8))}
+
+
+@pytest.fixture(scope="module")
+def sphere_couette():
+    model = sb.closure("gd99-spheres")
+    # spheres freeze at φ_f = 0.494: a dilute, narrow state keeps the dense wall layer below it
+    return {k: sb.couette_state(0.25, 0.6, 10.0, walls=w, model=model, N=40) for k, w in SPHERE_WALLS.items()}
+
+
+def _periodic_d(k, n, axis):
+    """Real-linear spectral derivative along ``axis`` over one wavelength 2π/k (0 where nothing varies)."""
+    if k == 0:
+        return lambda a: np.zeros_like(a)
+    freq = np.fft.rfftfreq(n, d=1.0 / n) * k
+    freq[-1] = 0.0
+    shape = [1, 1, 1]
+    shape[axis] = freq.size
+    ik = 1j * freq.reshape(shape)
+    d = lambda r: np.fft.irfft(ik * np.fft.rfft(r, axis=axis), n=n, axis=axis)  # noqa: E731
+    return lambda a: d(np.real(a)) + 1j * d(np.imag(a))
+
+
+@pytest.mark.parametrize("kx,kz", [(0.0, 0.8), (0.6, 0.8)])
+@pytest.mark.parametrize("which", ["jj", "pair"])
+def test_three_dimensional_operator_about_a_sphere_couette_state_is_the_jacobian(sphere_couette, which, kx, kz):
+    """With w' and k_z (d = 3): the generated operator about the non-uniform
+    Couette state equals the complex-step Jacobian of the nonlinear
+    three-dimensional equations on a Chebyshev × Fourier(x) × Fourier(z)
+    grid, each equation to 1e-10 of its own size."""
+    from shearband_spectral.equations.statement import FIELDS_3D
+    base = sphere_couette[which]
+    ny, n = 64, 8
+    y = chebyshev_nodes(ny)
+    Dy = differentiation_matrices(ny, order=1)[0]
+    nx, nz = (n if kx else 1), n
+    x = np.arange(nx) * (2 * np.pi / kx) / nx if kx else np.zeros(1)
+    z = np.arange(nz) * (2 * np.pi / kz) / nz
+    phase = np.exp(1j * kx * x)[None, :, None] * np.exp(1j * kz * z)[None, None, :]
+    rng = np.random.default_rng(7)
+    f = {w: rng.standard_normal(8) + 1j * rng.standard_normal(8) for w in FIELDS_3D}
+    b = {w: base.profiles[w](y) if w != "w" else 0 * y for w in FIELDS_3D}
+    fields = {w: b[w][:, None, None] + 1j * H_STEP * np.real(C.chebval(2 * y, f[w])[:, None, None] * phase)
+              for w in FIELDS_3D}
+    dy = lambda a: np.einsum("ij,jkl->ikl", Dy, a)  # noqa: E731
+    rhs = right_hand_side(fields, _periodic_d(kx, nx, 1), dy, base.model, base.e, base.H, base.effects,
+                          base.reference_usf(), dz=_periodic_d(kz, nz, 2))
+    jac = {w: np.imag(rhs[w]) / H_STEP for w in FIELDS_3D}
+    lin = {w: np.zeros(y.size, dtype=complex) for w in FIELDS_3D}
+    for t in linear_terms(base, spanwise=True):
+        c = f[t.field]
+        for _ in range(t.y_order):
+            c = 2.0 * C.chebder(c)
+        coef = t.coefficient if t.constant else t.coefficient(y)
+        lin[t.equation] += coef * (1j * kx) ** t.kx_power * (1j * kz) ** t.kz_power * C.chebval(2 * y, c)
+    worst = {w: np.max(np.abs(jac[w] - np.real(lin[w][:, None, None] * phase))) / np.max(np.abs(jac[w]))
+             for w in FIELDS_3D}
+    assert max(worst.values()) < 1e-10, worst
+
+
+@pytest.mark.parametrize("which", ["jj", "pair"])
+def test_spanwise_wall_rows_are_the_jacobian_of_the_nonlinear_wall_conditions(sphere_couette, which):
+    """At (k_x, k_z) = (0.6, 0.8) both families' boundary rows of u', w' and T'
+    equal the complex-step derivative of the nonlinear JJ wall residuals (w
+    included: f2 w_y + s H φ' B w) at the base state, for a random trial
+    vector; the paths agree on the leading modes to 1e-9."""
+    base = sphere_couette[which]
+    for family in (ultraspherical_family, collocation_family):
+        fam = family(base, 32, streamwise=True, spanwise=True)
+        P = fam.pencil(0.6, kz=0.8)
+        zvec = np.random.default_rng(9).standard_normal(P.size)
+        co = P.coefficients(zvec[:, None])
+        Az = np.asarray(P.A @ zvec).ravel()
+        Bz = np.asarray(P.B @ zvec).ravel()
+        off = P.offsets()
+        for r in ("u", "w", "T"):
+            rows = np.arange(off[r].start, off[r].stop)[-2:]
+            assert np.all(Bz[rows] == 0)
+            for row, s in zip(rows, (-1, 1)):
+                q, qy = {}, {}
+                yy = np.array([s / 2.0])
+                for g in ("phi", "u", "v", "w", "T"):
+                    cg = np.asarray(co[g])[:, 0]
+                    b0 = base.profiles[g](yy)[0] if g != "w" else 0.0
+                    b1 = base.profiles[g].derivative()(yy)[0] if g != "w" else 0.0
+                    q[g] = b0 + 1j * H_STEP * C.chebval(float(s), cg)
+                    qy[g] = b1 + 1j * H_STEP * 2.0 * C.chebval(float(s), C.chebder(cg))
+                want = np.imag(wall_residuals(base.walls, base.model, base.e, base.H, s, q, qy)[r]) / H_STEP
+                assert abs(Az[row] - want) <= 1e-12 * max(abs(want), np.max(np.abs(Az[rows]))), (r, s, Az[row], want)
+    a = sb.solve(base, 42, kx=0.6, kz=0.8, crosscheck=False).eigenvalues[:6]
+    c = sb.solve(base, 42, kx=0.6, kz=0.8, method="collocation", crosscheck=False).eigenvalues
+    d = np.min(_rel(a[:, None], c[None, :], rate_scale(base)), axis=1)
+    assert np.max(d) < 1e-9, d

@@ -314,8 +314,6 @@ def load_scene(source) -> Scene:
         if entry.kind == "walls_map" and not model.jj:
             problems.append(((*where,), "needs Johnson-Jackson walls in model.walls (kind: johnson-jackson); "
                              "with idealized walls the k_x = 0 growth map is growth_rate_map"))
-        if model.jj and (any(v != 0 for v in (local or params or Parameters()).values("kz"))):
-            problems.append(((*where,), "Johnson-Jackson walls take in-plane perturbations (k_z = 0) only here"))
         if model.thermal_wall == "flux" and entry.kind in ("branch", "landau"):
             problems.append((("model", "thermal_wall"), f"'flux' applies to the linear operators about the USF; "
                              f"{entry.kind} does not take it (the band solver keeps eq. BCsPerturbed)"))
