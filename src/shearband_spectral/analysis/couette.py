@@ -316,13 +316,20 @@ def _continue(problem, z0, min_step=1e-3):
     return z, path
 
 
+def spans_kink(phi, model) -> bool:
+    """Whether density values ``phi`` lie on both sides of the kink of χ at
+    φ_f (where a state is not analytic and one Chebyshev domain converges
+    only algebraically)."""
+    kink = model.phi_kink
+    phi = np.asarray(phi)
+    return bool(np.isfinite(kink) and phi.min() < kink < phi.max())
+
+
 def _kink_note(problem, z) -> str:
     """Why Newton may stall: the state's density reaching the kink of χ at φ_f."""
     kink = problem.model.phi_kink
-    if not np.isfinite(kink):
-        return ""
     phi = coefficients_to_values(problem.coefficients(z)["phi"], problem.M)
-    if phi.min() < kink < phi.max():
+    if spans_kink(phi, problem.model):
         return (f"; the last state's density spans [{phi.min():.4g}, {phi.max():.4g}] across phi_f = {kink:g}, "
                 "where chi has a kink: the state is not analytic there and the Chebyshev Newton cannot converge")
     return ""

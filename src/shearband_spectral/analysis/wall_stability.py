@@ -26,7 +26,7 @@ import numpy as np
 
 from ..physics.closures import as_closure
 from ..physics.walls import Walls, collision_constant
-from .couette import CouetteError, couette_state
+from .couette import CouetteError, couette_state, spans_kink
 
 DRIFT_TOL = 1e-8
 N_LADDER = (48, 64, 96, 128)
@@ -66,9 +66,7 @@ def resolved_couette(phi, e, H, walls: Walls, model=None, effects=None, *, N: in
 def crosses_kink(profile) -> bool:
     """Whether the profile's density spans the kink of χ at φ_f (where the
     state is not analytic and its Chebyshev series converges algebraically)."""
-    kink = profile.model.phi_kink
-    phi = profile.fields["phi"]
-    return bool(np.isfinite(kink) and phi.min() < kink < phi.max())
+    return spans_kink(profile.fields["phi"], profile.model)
 
 
 @dataclass
