@@ -99,7 +99,8 @@ def figure(data, path):
                 label=f"$k_x = 0$ mode, {LABELS[name]}")
         ax.plot(H, [r["winner"][0] for r in rows], "-", color=c, marker=m, ms=5,
                 label=f"supremum over $k_x$, {LABELS[name]}")
-        bx.plot(H, [r["kx"] for r in rows], "-", color=c, marker=m, ms=5, label=LABELS[name])
+        waves = [r for r in rows if r["kind"] in ("travelling", "stationary")]       # k_x > 0 winners only
+        bx.plot([r["H"] for r in waves], [r["kx"] for r in waves], "-", color=c, marker=m, ms=5, label=LABELS[name])
         cx.plot(H, [r["phi_max"] for r in rows], "-", color=c, marker=m, ms=5, label=LABELS[name])
     ax.axhline(0, color="k", lw=0.6)
     ax.set_xlabel("channel width $H$ (particle diameters)")
@@ -108,14 +109,15 @@ def figure(data, path):
     ax.legend(fontsize=7)
     bx.set_yscale("log")
     bx.set_xlabel("channel width $H$ (particle diameters)")
-    bx.set_ylabel(r"winning $k_x$ (units of $1/h$; 0 not shown)")
-    bx.set_title("where the supremum lies ($k_x > 0$: a travelling wall wave)", fontsize=10)
+    bx.set_ylabel(r"winning $k_x$ (units of $1/h$)")
+    bx.set_title("where a $k_x > 0$ wave wins (a travelling wall wave)", fontsize=10)
+    bx.legend(fontsize=7, loc="upper left")
     cx.axhline(0.69, color="k", ls=":", lw=1, label=r"$\phi_f = 0.69$ (Torquato's kink)")
     cx.axhline(0.82, color="0.4", ls="--", lw=1, label=r"$\phi_c = 0.82$ (random close packing)")
     cx.set_xlabel("channel width $H$ (particle diameters)")
     cx.set_ylabel(r"densest solid fraction $\phi_{max}$ (at the walls)")
     cx.set_title("how dense the wall layer gets", fontsize=10)
-    cx.legend(fontsize=7)
+    cx.legend(fontsize=7, loc="lower right")
     fig.suptitle(f"sink walls JJ(specularity {SINK[0]:g}, $e_w$ = {SINK[1]:g}), $\\phi_0$ = {PHI:g}, $e$ = {E:g}; "
                  "closure gdl-disks (d=2) with two pair correlations", fontsize=10)
     fig.tight_layout()
