@@ -311,7 +311,9 @@ stable side. That is a hypothesis, not a computation.
   whose drift does not fall below 1e-8 at the widths tried (sink walls, H = 24: drift 2e-4), so it is not used
   for the record. The thicknesses where WJS's new mode takes over, if it does for this closure, are therefore
   not reached. At k_x ≠ 0 the sink walls do have a mode with no unbounded analogue, the wall wave of the next
-  section. Its growth-rate maximum in H, if it has one, lies beyond the same limit.
+  section. Its growth-rate maximum in H, if it has one, lies beyond the same limit. With a χ that has no
+  freezing point the family continues, and the question is answered for that closure (the section "Wang,
+  Jackson & Sundaresan's new mode, with a χ without a freezing point" below).
 
 {_streamwise(data)}
 {_more()}
