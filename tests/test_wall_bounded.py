@@ -1,5 +1,6 @@
 """Wall-bounded operator: against the exact sin/cos solution (L1), a second
 discretization, and the structure the walls impose."""
+import functools
 import warnings
 
 import numpy as np
@@ -19,11 +20,22 @@ def l1_spectrum(state, beta_max=400):
     return w[np.lexsort((-w.imag, -w.real))]
 
 
+@functools.lru_cache(maxsize=None)
+def l1_spectrum_of(phi, e, H, beta_max=400):
+    """``l1_spectrum`` of the default USF at (φ0, e, H), computed once per
+    state: each state's reference is shared by both paths' tests (the 2000
+    β of test_no_eigenvalue_near_zero take ~1.7 s a state).  Read-only, so
+    that no test can change another's reference."""
+    w = l1_spectrum(sb.USF(phi, e, H), beta_max)
+    w.flags.writeable = False
+    return w
+
+
 @pytest.mark.parametrize("method", METHODS)
 def test_six_leading_equal_L1_at_N48(method):
     s = sb.USF(0.5, 0.6, 20)
     spec = solve(s, 48, method=method)
-    ref = l1_spectrum(s)
+    ref = l1_spectrum_of(0.5, 0.6, 20)
     np.testing.assert_allclose(spec.eigenvalues[:6], ref[:6], rtol=1e-10)
     assert spec.crosscheck < 1e-10 and spec.crosscheck_ok
     assert list(spec.beta[:6]) == [1, 2, 3, 1, 1, 4]
@@ -33,7 +45,7 @@ def test_six_leading_equal_L1_at_N48(method):
 def test_stable_state_dominant_is_L1_not_zero(method, N):
     s = sb.USF(0.3, 0.6, 20)
     spec = solve(s, N, method=method)
-    ref = l1_spectrum(s)[0]
+    ref = l1_spectrum_of(0.3, 0.6, 20)[0]
     assert ref == pytest.approx(-0.0046256, abs=5e-7)
     assert spec.leading == pytest.approx(ref, rel=1e-10)
 
@@ -42,7 +54,7 @@ def test_stable_state_dominant_is_L1_not_zero(method, N):
 @pytest.mark.parametrize("state", [(0.3, 0.6, 20), (0.5, 0.6, 20), (0.6, 0.9, 1000), (0.05, 0.9, 5)])
 def test_no_eigenvalue_near_zero(method, state):
     s = sb.USF(*state)
-    ref = l1_spectrum(s, 2000)
+    ref = l1_spectrum_of(*state, 2000)
     scale = sb.dispersion_parts(s, 1)["a30"]
     assert np.min(np.abs(ref)) > 1e-9 * scale  # L1 has none there
     with warnings.catch_warnings():
@@ -111,7 +123,7 @@ def test_eigenfunctions_match_analytic_shapes(H, beta):
 
 def test_convergence_geometric_then_flat():
     s = sb.USF(0.5, 0.6, 20)
-    ref = l1_spectrum(s)[0]
+    ref = l1_spectrum_of(0.5, 0.6, 20)[0]
     Ns = [8, 12, 16, 20, 24, 64, 128, 256, 512]
     err = {}
     for N in Ns:
