@@ -223,10 +223,13 @@ def test_growth_fit_window():
 def test_outputs_checkpoint_and_resume_are_exact(tmp_path):
     state = sb.USF(*UNSTABLE)
     kw = dict(init={"mode": 1, "amplitude": 1e-4}, checkpoint_every=200.0, snapshot_every=100.0, quiet=True)
+    # the files are checked on the full run only; the interrupted, resumed and repeated runs are compared in
+    # memory, so they skip the three PNGs (0.5 s each; ``formats`` is not part of a checkpoint's fingerprint)
+    no_png = ("json", "csv", "hdf5")
     full = simulate(state, 600.0, 20.0, N, out=tmp_path / "full", **kw)
-    part = simulate(state, 400.0, 20.0, N, out=tmp_path / "part", **kw)
+    part = simulate(state, 400.0, 20.0, N, out=tmp_path / "part", formats=no_png, **kw)
     assert part.final["t"] == 400.0
-    resumed = simulate(state, 600.0, 20.0, N, out=tmp_path / "part", **kw)       # continues from t = 400
+    resumed = simulate(state, 600.0, 20.0, N, out=tmp_path / "part", formats=no_png, **kw)   # continues from 400
     assert resumed.steps > part.steps
     np.testing.assert_array_equal(resumed.t, full.t)
     for k in ("amplitude", "mass", "modes", "kinetic_energy"):
@@ -234,7 +237,7 @@ def test_outputs_checkpoint_and_resume_are_exact(tmp_path):
     for k in ("phi", "u", "v", "T"):
         np.testing.assert_array_equal(resumed.final[k], full.final[k])
         np.testing.assert_array_equal(resumed.snapshots[k], full.snapshots[k])
-    again = simulate(state, 600.0, 20.0, N, out=tmp_path / "full", **kw)         # nothing left to do
+    again = simulate(state, 600.0, 20.0, N, out=tmp_path / "full", formats=no_png, **kw)   # nothing left to do
     assert again.steps == full.steps
     np.testing.assert_array_equal(again.final["phi"], full.final["phi"])
     with pytest.raises(ValueError, match="other parameters"):
