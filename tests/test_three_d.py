@@ -219,8 +219,14 @@ def test_three_paths_agree_on_the_six_leading_eigenvalues_at_oblique_wavevectors
         if first.N == N and not any("left out" in n for n in first.notes):
             break
         N = int(1.5 * max(N, first.N))
-    lead = {m: sb.solve(s, N, method=m, kx=kx, kz=kz, crosscheck=False, resolution_tol=1e-10).eigenvalues
-            for m in ("ultraspherical", "collocation", "dedalus")}
+    else:
+        first = None
+    # once the loop stopped at N, ``first`` is the ultraspherical (default) solve at N with these options:
+    # it is not solved twice
+    methods = ("ultraspherical", "collocation", "dedalus")
+    lead = {m: (first.eigenvalues if m == "ultraspherical" and first is not None else
+                sb.solve(s, N, method=m, kx=kx, kz=kz, crosscheck=False, resolution_tol=1e-10).eigenvalues)
+            for m in methods}
     # both ways round: each path's six leading eigenvalues are among every other path's resolved ones (a mode
     # one path finds and another misses fails in one of the two directions)
     for a in lead:
