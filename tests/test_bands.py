@@ -206,7 +206,7 @@ def test_split_band_converges_spectrally_across_phi_f(branch_to_20):
         steady_band(sb.USF(0.5, E, 20.0), N=32, guess=ref)
 
 
-def test_beta2_branches_are_the_half_channel_band():
+def test_beta2_branches_are_the_half_channel_band(branch_super):
     walls = band_branch(0.5, E, (24.0, 26.0), N=40, mode=2, sign=1)
     centre = band_branch(0.5, E, (24.0, 26.0), N=40, mode=2, sign=-1)
     for br in (walls, centre):
@@ -217,7 +217,10 @@ def test_beta2_branches_are_the_half_channel_band():
     a, b = (steady_band(sb.USF(0.5, E, 26.0), N=64, guess=br.state(-1)) for br in (walls, centre))
     assert abs(a.amplitude - b.amplitude) < 1e-12
     assert a.structure["n_dense_regions"] == 2 and abs(b.structure["y_densest"]) < 1e-9
-    half = steady_band(sb.USF(0.5, E, 13.0), N=64, guess=band_branch(0.5, E, (12.0, 13.0), N=40).state(-1))
+    # the β = 1 band at H = 13 (the half channel of H = 26), polished from the nearest point of the β = 1
+    # branch to H = 14 (H = 12.993; Newton at H = 13 lands on the band the branch to H = 13 ended on, to 1e-11)
+    near = int(np.argmin(np.abs(branch_super.values - 13.0)))
+    half = steady_band(sb.USF(0.5, E, 13.0), N=64, guess=branch_super.state(near))
     y = np.linspace(-0.5, 0.0, 301)
     assert np.max(np.abs(a.fields(y)["phi"] - half.fields(2 * y + 0.5)["phi"])) < 1e-9
     assert np.max(np.abs(b.fields(y)["phi"] - half.mirrored().fields(2 * y + 0.5)["phi"])) < 1e-9
