@@ -83,7 +83,9 @@ def test_help_scenes_and_validate(tmp_path):
 def test_run_writes_results_and_refuses_to_clobber(tmp_path):
     f = write_scene(tmp_path / "s.yaml", {**BASE, "analyses": [{"spectrum": {"N": 32}}, "dominant"]})
     out = tmp_path / "o"
-    r = run(["run", str(f), "--out", str(out), "--quiet"], tmp_path)
+    # in this process (cli.main, as the entry point calls it): a whole run through the entry point in a real
+    # process is test_progress_bar_on_a_terminal's
+    r = shearband(["run", str(f), "--out", str(out), "--quiet"], tmp_path)
     assert r.returncode == 0, r.stderr
     doc = json.loads((out / "results.json").read_text())
     assert doc["scene"]["parameters"]["phi"] == 0.5 and "shearband_spectral_version" in doc
