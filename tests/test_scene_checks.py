@@ -10,6 +10,7 @@ import pytest
 import yaml
 
 import shearband_spectral as sb
+from cli_inprocess import shearband
 from shearband_spectral.scenes import run_scene
 from shearband_spectral.scenes import tasks
 from shearband_spectral.scenes.runner import SceneCheckWarning
@@ -54,14 +55,16 @@ def test_exit_3_names_the_failed_result_and_accept_unverified_exits_0(tmp_path):
     assert "FAILED" in r.stdout          # the summary line of that spectrum says so too
     assert (tmp_path / "a" / "results.json").exists()      # it finished: everything is written
 
-    r = subprocess.run(BIN + ["run", str(f), "--out", str(tmp_path / "b"), "--accept-unverified", "--quiet"],
-                       env=ENV, capture_output=True, text=True, timeout=300)
+    # the exit status 3 above is the real process's; the flag that turns it into 0 is cli.main's, in this
+    # process (what the entry point calls)
+    r = shearband(["run", str(f), "--out", str(tmp_path / "b"), "--accept-unverified", "--quiet"], tmp_path)
     assert r.returncode == 0, r.stderr
     assert "accepted 1 unverified result(s)" in r.stderr and "analyses[0] spectrum" in r.stderr
 
 
-def test_run_help_documents_the_exit_statuses():
-    r = subprocess.run(BIN + ["run", "--help"], env=ENV, capture_output=True, text=True, timeout=60)
+def test_run_help_documents_the_exit_statuses(monkeypatch):
+    monkeypatch.setenv("COLUMNS", "80")           # argparse's width, as in a process without a terminal
+    r = shearband(["run", "--help"])              # in this process: argparse's exit 0 is the command's
     assert r.returncode == 0
     for w in ("exit status", "\n  2 ", "\n  3 ", "\n  130", "--accept-unverified"):
         assert w in r.stdout, w
