@@ -22,7 +22,7 @@ import numpy as np
 import sympy as sp
 
 from ..discretization.chebyshev import chebyshev_nodes
-from ..discretization.profile import Profile
+from ..discretization.profile import Profile, chop, values_to_coefficients
 from .linearize import BASE_SYMBOLS, F_SLOPE, F_VALUE, base_fluxes, inertia_factors, linear_pieces
 from .statement import EQUATIONS, FIELDS, H, active, dimension_of
 
@@ -129,6 +129,24 @@ def _as_coefficient(c):
     return float(prof.coefficients[0]) if prof.is_constant else prof
 
 
+def _as_coefficients(values: list) -> list:
+    """``_as_coefficient`` of each entry, the arrays (values on one grid)
+    converted by one DCT per dtype instead of one each (an operator about a
+    non-uniform state has about a hundred variable coefficients; their
+    one-by-one transforms were most of its evaluation).  The same transform
+    column by column, then the same chop."""
+    out = [_as_coefficient(c) if np.ndim(c) == 0 else None for c in values]
+    for kind in (False, True):
+        idx = [i for i, c in enumerate(values) if np.ndim(c) != 0 and np.iscomplexobj(c) == kind]
+        if not idx:
+            continue
+        coeffs = values_to_coefficients(np.stack([np.asarray(values[i]) for i in idx], axis=1))
+        for j, i in enumerate(idx):
+            prof = Profile(chop(coeffs[:, j]))
+            out[i] = float(prof.coefficients[0]) if prof.is_constant else prof
+    return out
+
+
 def linear_terms(state, n: int | None = None, spanwise: bool = False) -> tuple[LinearTerm, ...]:
     """The linear operator about ``state`` (eq. Loperator for the USF at
     k_x = 0), piece by named piece; switched-off terms are absent.
@@ -184,8 +202,7 @@ def _linear_terms(state, n, spanwise) -> tuple[LinearTerm, ...]:
         key = ("inertia", eq, "phi", 0, 0, False, 0)
         acc[key] = acc.get(key, 0.0) + c
     out = []
-    for (name, eq, f, b, m, diff, bz), c in acc.items():
-        c = _as_coefficient(c)
+    for (name, eq, f, b, m, diff, bz), c in zip(acc, _as_coefficients(list(acc.values()))):
         if isinstance(c, Profile) or c != 0:       # an exact zero (e.g. v0_y of the USF) is no term
             out.append(LinearTerm(name, eq, f, b, m, c, diff, bz))
     return tuple(out)
