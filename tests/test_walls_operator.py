@@ -126,7 +126,11 @@ def test_three_paths_agree_about_the_couette_state(couette, kx, paths, which):
     only an asymmetric state tells."""
     if "dedalus" in paths:
         pytest.importorskip("dedalus")
-    base = couette[which]
+    # Dedalus expands every variable coefficient as an NCC: its build grows with the state's degree (18 s
+    # about the degree-40 state, 3 s about a degree-20 one); the paths are compared on one and the same
+    # state, so the lower-degree state of the same walls checks the same rows
+    base = couette[which] if "dedalus" not in paths else \
+        sb.couette_state(0.3, 0.8, 20.0, walls=WALLS[which], N=20)
     lead = {m: sb.solve(base, 32, method=m, kx=kx, crosscheck=False, resolution_tol=1e-10).eigenvalues
             for m in ("ultraspherical", *paths)}
     ref = lead["ultraspherical"][:6]
