@@ -167,14 +167,9 @@ def main():
         wide = list(pool.map(widest, last))
     data = {"closure": "gdl-disks", "e": E, "picture": list(PICTURE), "critical": crit, "pictures": pics, "widest": wide,
             "reference": _reference(), "seconds": time.perf_counter() - t0, "version": sb.__version__}
-    from shearband_spectral._io import atomic_write_text, write_json
-    write_json(DATA, data)
-    FIG.mkdir(parents=True, exist_ok=True)
-    figure(data, FIG / "walls_pair.png")
     sys.path.insert(0, str(Path(__file__).parent))
     import walls_record
-    atomic_write_text(ROOT / "docs" / "walls.md", walls_record.render(json.loads(
-        (ROOT / "docs" / "walls_data.json").read_text())))
+    walls_record.publish(DATA, data, figure, FIG / "walls_pair.png")
     print(f"done in {time.perf_counter() - t0:.0f} s")
 
 

@@ -373,3 +373,17 @@ walls and {t['newton_warm_s']:.2f} s from a neighbouring width. The checked stab
 {t['solve_s']:.2f} s (cross-check {t['crosscheck']:.1e}). Both were measured in this run, alongside the other
 jobs. `benchmarks/physics.py` times them alone.
 """
+
+
+def publish(data_path, data, figure, figure_path) -> None:
+    """What each walls report does last: its data written (atomically), its figure drawn, and
+    docs/walls.md rendered again from docs/walls_data.json (which includes every section whose
+    data exist)."""
+    import json
+    from pathlib import Path
+    from shearband_spectral._io import atomic_write_text, write_json
+    write_json(data_path, data)
+    Path(figure_path).parent.mkdir(parents=True, exist_ok=True)
+    figure(data, figure_path)
+    docs = Path(__file__).resolve().parents[1] / "docs"
+    atomic_write_text(docs / "walls.md", render(json.loads((docs / "walls_data.json").read_text())))

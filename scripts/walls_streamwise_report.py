@@ -171,14 +171,10 @@ def main():
     data = {"closure": "gdl-disks", "e": E, "kx_max": KX_MAX, "n_kx": N_KX, "picture": list(PICTURE),
             "balanced_e_w": {str(p): balanced_restitution(p, E, SPEC) for p in sorted({p for p, _ in POINTS})},
             "sink": [SPEC, SINK_EW], "rows": rows, "seconds": time.perf_counter() - t0, "version": sb.__version__}
-    from shearband_spectral._io import atomic_write_text, write_json
-    write_json(ROOT / "docs" / "walls_streamwise_data.json", data)
-    FIG.mkdir(parents=True, exist_ok=True)
-    figure(rows, FIG / "walls_streamwise.png")
     sys.path.insert(0, str(Path(__file__).parent))
     import walls_record
-    atomic_write_text(ROOT / "docs" / "walls.md", walls_record.render(json.loads(
-        (ROOT / "docs" / "walls_data.json").read_text())))
+    walls_record.publish(ROOT / "docs" / "walls_streamwise_data.json", data, lambda d, path: figure(d["rows"], path),
+                         FIG / "walls_streamwise.png")
     print(f"done in {time.perf_counter() - t0:.0f} s")
 
 

@@ -134,14 +134,9 @@ def main():
     rows = scan("torquato") + scan("henderson")
     data = {"closure": "gdl-disks", "e": E, "phi": PHI, "sink": list(SINK), "kx_max": KX_MAX, "n_kx": N_KX,
             "rows": rows, "seconds": time.perf_counter() - t0, "version": sb.__version__}
-    from shearband_spectral._io import atomic_write_text, write_json
-    write_json(DATA, data)
-    FIG.mkdir(parents=True, exist_ok=True)
-    figure(data, FIG / "walls_wjs.png")
     sys.path.insert(0, str(Path(__file__).parent))
     import walls_record
-    atomic_write_text(ROOT / "docs" / "walls.md", walls_record.render(json.loads(
-        (ROOT / "docs" / "walls_data.json").read_text())))
+    walls_record.publish(DATA, data, figure, FIG / "walls_wjs.png")
     print(f"done in {time.perf_counter() - t0:.0f} s")
 
 
