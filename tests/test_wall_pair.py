@@ -102,6 +102,10 @@ def test_the_time_stepper_takes_each_wall_and_decays_at_the_eigenvalue():
     assert abs(g["measured"] - omega.real) / abs(omega.real) < 1e-4, g
     assert r.mass_error < 1e-12
     assert r.summary()["parameters"]["walls"]["kind"] == "pair"
+    # the same run from the USF and the pair: the time-stepper builds the Couette state itself
+    q = simulate(sb.USF(0.3, 0.6, 12.0), 20.0, 10.0, 36, walls=p.walls, init={"index": 0, "amplitude": 1e-5},
+                 quiet=True)
+    assert q.status == "completed" and q.summary()["parameters"]["walls"]["kind"] == "pair"
 
 
 def test_bad_pairs_name_what_is_wrong():

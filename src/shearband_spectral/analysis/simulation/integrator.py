@@ -116,9 +116,9 @@ def simulate(state: USF, t_end: float, dt: float, N: int = 64, init=None, *, see
         Zero heat flux κ ∂T/∂y + μ ∂φ/∂y = 0 (default) or ∂T/∂y = 0 at the walls
         (docstring of ``model``: same linear problem and steady states; "neumann" is
         unstable at high N once bands are strong).
-    walls : Walls, optional
+    walls : Walls or WallPair, optional
         ``sb.idealized(thermal)`` is ``thermal_wall=thermal``; with
-        ``sb.johnson_jackson(...)`` the run starts from the steady Couette state
+        ``sb.johnson_jackson(...)`` (or ``sb.wall_pair(bottom, top)``) the run starts from the steady Couette state
         between those walls (``sb.couette_state`` of the USF's φ0, e, H at degree
         N − 2, so that the P_{N−2} density holds it exactly) and the wall
         values of u and T come from the walls' conditions at every
@@ -290,9 +290,10 @@ def _result(state, cm, rec, run, info, init_spec, window, noise_fit_start, o) ->
 def _base_state(state, walls, thermal_wall, N):
     """(the run's base state, its thermal wall): the USF, or the steady Couette
     state between Johnson–Jackson walls (given, or built here)."""
-    from ...physics.walls import Walls
-    if walls is not None and not isinstance(walls, Walls):
-        raise ValueError(f"walls must be sb.idealized(...) or sb.johnson_jackson(...), got {walls!r}")
+    from ...physics.walls import is_wall_model
+    if walls is not None and not is_wall_model(walls):
+        raise ValueError(f"walls must be sb.idealized(...), sb.johnson_jackson(...) or sb.wall_pair(bottom, top), "
+                         f"got {walls!r}")
     if isinstance(state, USF):
         if not state.scalar:
             raise ValueError(f"state must be a single (scalar) USF, got {state!r}")
