@@ -164,3 +164,24 @@ def test_a_streamwise_map_scene_with_walls_marks_rows_without_a_steady_state(tmp
     assert [h["value"] for h in r["holes"]] == [0.7] and r["crosscheck_ok"]
     csv = (tmp_path / "out" / "00_streamwise_map.csv").read_text().splitlines()
     assert "note" in csv[0] and "no steady state" in csv[-1] and "Johnson-Jackson walls" in csv[1]
+
+
+def test_a_winner_map_scene_with_walls_marks_points_without_a_steady_state(tmp_path):
+    """Without a k_x sweep, streamwise_map is the winner map: between
+    Johnson–Jackson walls a point without a steady state is a marked hole
+    (its kind "no steady state", the reason in the CSV's note column and the
+    CLI summary), not bad input; the other point is the sweep about its
+    Couette state."""
+    import yaml
+    from cli_inprocess import shearband
+    scene = {"name": "winners", "model": {"walls": {"specularity": 1.0, "e_w": 0.99, "N": 28}},
+             "parameters": {"phi": [0.1, 0.7], "e": 0.9, "H": [10.0, 10.5]},
+             "analyses": [{"streamwise_map": {"N": N, "kx_max": 0.3, "n_kx": 16}}]}
+    (tmp_path / "s.yaml").write_text(yaml.safe_dump(scene))
+    r = shearband(["run", "s.yaml", "--out", "out"], cwd=tmp_path)
+    assert r.returncode == 0, (r.stdout, r.stderr)
+    assert "point(s) without a steady state (holes): phi=0.7 H=10" in r.stdout
+    csv = (tmp_path / "out" / "00_streamwise_map.csv").read_text().splitlines()
+    assert "note" in csv[0] and sum("no steady state" in line for line in csv[1:]) == 2
+    got = {tuple(line.split(",")[:2]): line for line in csv[1:]}
+    assert "stationary" in got[("0.1", "10.0")]          # the k_x > 0 mode of the peak state grows

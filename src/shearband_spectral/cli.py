@@ -119,6 +119,13 @@ def _list_scenes() -> int:
     return EXIT_OK
 
 
+def _at_hole(axes, value) -> str:
+    """Where a map hole is: a growth map's row value, or a winner map's point."""
+    if isinstance(value, (list, tuple)):
+        return " ".join(f"{a}={v:g}" for a, v in zip(axes, value))
+    return f"{axes[0]}={value:g}"
+
+
 def _fmt_c(z) -> str:
     return "none (refused)" if z is None else f"{z['re']:.10g}{z['im']:+.3g}i"
 
@@ -256,9 +263,9 @@ def _summary(res) -> str:
             lines.append(f"  streamwise map {r['axes'][0]} x {r['axes'][1]} ({r['type']}): "
                          + (f"FAILED: {r['problem']}" if r.get("problem") else
                             "every other point checked" if holes else "every point checked")
-                         + (f"; {len(holes)} row(s) without a steady state (holes): "
-                            + "; ".join(f"{r['axes'][0]}={h['value']:g}: {h['why']}" for h in holes[:3])
-                            if holes else ""))
+                         + (f"; {len(holes)} {'row' if r['type'] == 'growth' else 'point'}(s) without a steady "
+                            "state (holes): " + "; ".join(f"{_at_hole(r['axes'], h['value'])}: {h['why']}"
+                                                          for h in holes[:3]) if holes else ""))
         elif t == "transient_growth":
             for x in r[:5]:
                 lines.append(f"  growth    phi={x['phi']:g} e={x['e']:g} H={x['H']:g} kx={x['kx']:g}: G_max = "

@@ -96,10 +96,31 @@ def _hole_row(value, kx_values, method, why):
             "method": method, "hole": why}
 
 
+NO_STATE = "no steady state"        # a winner-map point between Johnson-Jackson walls without a Couette state
+
+
 def winner_task(model, phi, e, H, kx_max, n_kx, N, method):
-    r = winner_point(_state(model, phi, e, H), kx_max=kx_max, n_kx=n_kx, N=N, method=method)
+    """One point of a winner map; between Johnson–Jackson walls a point
+    without a (converged) steady state is a marked hole, as in the growth
+    maps, not a failed check."""
+    try:
+        state = _state(model, phi, e, H)
+    except CouetteError as exc:
+        return _hole_point(phi, e, H, method, f"no steady state ({str(exc).split(';')[0]})")
+    if not isinstance(state, USF):
+        from .walls import base_problem
+        why = base_problem(state)
+        if why:
+            return _hole_point(phi, e, H, method, why)
+    r = winner_point(state, kx_max=kx_max, n_kx=n_kx, N=N, method=method)
     return {"phi": phi, "e": e, "H": H, **r, "method": method,
             "problem": "" if r["crosscheck_ok"] else "the reported mode failed its cross-check"}
+
+
+def _hole_point(phi, e, H, method, why):
+    return {"phi": phi, "e": e, "H": H, "kind": NO_STATE, "re": np.nan, "im": np.nan, "kx": np.nan,
+            "banding": np.nan, "N": 0, "crosscheck_ok": False, "notes": [], "method": method, "problem": "",
+            "hole": why}
 
 
 TASKS = {"streamwise_task": streamwise_task, "streamwise_map_row_task": map_row_task,
@@ -153,7 +174,8 @@ def assemble(kind, parts, params):
     grid = {(p[a], p[b]): p for p in parts}
     rows = [[grid[(x, y)] for y in vb] for x in va]
     bad = [p for p in parts if p.get("problem")]
-    return {"type": "winner", "axes": [a, b], a: va, b: vb,
+    holes = [{"value": [p[a], p[b]], "why": p["hole"]} for p in parts if p.get("hole")]
+    return {"type": "winner", "axes": [a, b], a: va, b: vb, "holes": holes,
             "fixed": {k: params.values(k)[0] for k in ("phi", "e", "H") if k not in axes},
             "kind": [[r["kind"] for r in row] for row in rows], "growth_rate": [[r["re"] for r in row] for row in rows],
             "frequency": [[r["im"] for r in row] for row in rows], "kx_star": [[r["kx"] for r in row] for row in rows],
@@ -269,11 +291,17 @@ def map_figure(res):
             handles.append(Patch(color="0.6", label="no resolved leading mode at this N"))
         title = "leading growth rate over the streamwise wavenumber"
     else:
-        code = np.vectorize(lambda k: KINDS.index(k))(np.array(res["kind"], dtype=object))
-        cmap = ListedColormap(["tab:red", "tab:purple", "tab:orange", "0.88"])
-        m = ax.pcolormesh(ex, ey, code, cmap=cmap, vmin=-0.5, vmax=3.5, shading="flat")
-        cb = fig.colorbar(m, ax=ax, ticks=range(4))
-        cb.ax.set_yticklabels([r"banding ($k_x = 0$)", r"stationary, $k_x > 0$", r"travelling, $k_x > 0$", "stable"])
+        kinds = KINDS + (NO_STATE,)
+        code = np.vectorize(lambda k: kinds.index(k))(np.array(res["kind"], dtype=object))
+        labels = [r"banding ($k_x = 0$)", r"stationary, $k_x > 0$", r"travelling, $k_x > 0$", "stable"]
+        colours = ["tab:red", "tab:purple", "tab:orange", "0.88"]
+        if res.get("holes"):                      # points without a steady state (Johnson-Jackson walls)
+            labels.append("no steady state")
+            colours.append("0.45")
+        n = len(labels)
+        m = ax.pcolormesh(ex, ey, code, cmap=ListedColormap(colours), vmin=-0.5, vmax=n - 0.5, shading="flat")
+        cb = fig.colorbar(m, ax=ax, ticks=range(n))
+        cb.ax.set_yticklabels(labels)
         title = "which instability comes first"
     if lb:
         ax.set_xscale("log")
@@ -299,6 +327,10 @@ def _write_map(stem, res, formats):
             cols.update(kind=np.array(res["kind"], dtype=object).ravel(), kx_star=np.array(res["kx_star"]).ravel(),
                         banding_growth_rate=np.array(res["banding"]).ravel())
             checked = np.array(res["checked"]).ravel()
+            if res.get("holes"):           # points without a (converged) steady state: say so on each
+                why = {tuple(map(float, h["value"])): h["why"] for h in res["holes"]}
+                cols["note"] = np.array([why.get((float(x), float(y)), "") for x, y in zip(A.ravel(), Bv.ravel())],
+                                        dtype=object)
         else:
             checked = cols["resolved"] = np.array(res["resolved"]).ravel()
             if res.get("holes"):           # rows without a (converged) steady state: say so on every such row
