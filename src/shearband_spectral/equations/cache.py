@@ -37,12 +37,26 @@ def _source_digest() -> str:
     return h.hexdigest()[:20]
 
 
-def disk_cache(name: str, derive):
-    """``derive()``, pickled under ``cache_dir()`` by ``name`` and the source
-    digest; a missing, unreadable or foreign file is derived again (and
-    rewritten atomically when the directory is writable)."""
+def package_digest() -> str:
+    """A digest of the whole package's source (every module under
+    ``shearband_spectral``) and the Python version: for results that depend on
+    more than the statement of the equations (a figure's data)."""
+    h = hashlib.sha256()
+    root = Path(__file__).resolve().parents[1]
+    for f in sorted(root.rglob("*.py")):
+        h.update(str(f.relative_to(root)).encode() + b"\0" + f.read_bytes())
+    h.update(sys.version.encode())
+    return h.hexdigest()[:20]
+
+
+def disk_cache(name: str, derive, directory=None, digest=None):
+    """``derive()``, pickled under ``directory`` (default ``cache_dir()``) by
+    ``name`` and ``digest`` (default: the statement's source digest); a
+    missing, unreadable or foreign file is derived again (and rewritten
+    atomically when the directory is writable)."""
     try:
-        path = cache_dir() / f"{name}-{_source_digest()}.pkl"
+        root = cache_dir() if directory is None else Path(directory)
+        path = root / f"{name}-{_source_digest() if digest is None else digest}.pkl"
     except (OSError, RuntimeError):     # no home directory to be found: no disk cache
         return derive()
     try:
@@ -64,4 +78,4 @@ def disk_cache(name: str, derive):
     return value
 
 
-__all__ = ["cache_dir", "disk_cache"]
+__all__ = ["cache_dir", "disk_cache", "package_digest"]

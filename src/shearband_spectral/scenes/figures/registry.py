@@ -4,8 +4,6 @@ three entry points ``make_figure``, ``plot_figure``, ``write_figure_data``."""
 from __future__ import annotations
 
 import os
-import pickle
-import tempfile
 from pathlib import Path
 
 import numpy as np
@@ -55,31 +53,15 @@ def make_figure(name: str, *, model=None, effects=None, quick: bool = False) -> 
 
 # A directory where the processes of one session share the data of the default figures: the test
 # suite's workers and the docs build it runs compute the same ten quick figures (tests/conftest.py sets
-# a fresh directory per session).  The file name holds the package's source digest, so a changed
-# package never reads another's data; files are written atomically.
+# a fresh directory per session).  The file name holds the digest of the whole package's source, so a
+# changed package never reads another's data; files are written atomically (``equations.cache``).
 SHARE = "SHEARBAND_FIGURE_SHARE"
 
 
 def _shared(name: str, quick: bool) -> FigureData:
-    from ...equations.cache import _source_digest
-    path = Path(os.environ[SHARE]) / f"{name.replace(':', '_')}-{'quick' if quick else 'full'}-{_source_digest()}.pkl"
-    try:
-        with open(path, "rb") as fh:
-            data = pickle.load(fh)
-        if isinstance(data, FigureData) and data.name == name:
-            return data
-    except Exception:           # absent, or being written by the other process: compute it here
-        pass
-    data = _make(name, None, None, quick)
-    try:
-        path.parent.mkdir(parents=True, exist_ok=True)
-        fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=".tmp-")
-        with os.fdopen(fd, "wb") as fh:
-            pickle.dump(data, fh, protocol=pickle.HIGHEST_PROTOCOL)
-        os.replace(tmp, path)
-    except OSError:
-        pass
-    return data
+    from ...equations.cache import disk_cache, package_digest
+    return disk_cache(f"{name.replace(':', '_')}-{'quick' if quick else 'full'}",
+                      lambda: _make(name, None, None, quick), directory=os.environ[SHARE], digest=package_digest())
 
 
 def _make(name, model, effects, quick) -> FigureData:
