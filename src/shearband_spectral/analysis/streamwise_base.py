@@ -82,6 +82,15 @@ def band_line(band, scale) -> float:
     return 0.1 * max(max(abs(band[0]), abs(band[1])), 1e-3 * scale)
 
 
+def banding_beta(state, band=None):
+    """The banding mode number that sizes a sweep's grids: the USF's β (from
+    ``band``, or ``banding`` when not given), None about a Couette state —
+    which has no β, so no k_x = 0 solve is needed to say so."""
+    if is_couette(state):
+        return None
+    return (band if band is not None else banding(state)).beta
+
+
 def banding(state, method: str = "ultraspherical"):
     """The k_x = 0 result (module docstring): ``dominant`` of the USF, or
     the ``LeadingMode`` about a Couette state (β None, its checked

@@ -37,18 +37,21 @@ def _values(name, v):
     return arr
 
 
-def _base_N(state, band) -> int:
-    """The least grid of a row: the banding β's (USF), or the Couette state's
-    degree + 2 (``streamwise_base.grid_floor``); at least 48."""
+def _base_N(state, band=None) -> int:
+    """The least grid of a row: the banding β's (USF; ``band`` its
+    ``dominant`` result, computed when not given), or the Couette state's
+    degree + 2 (``streamwise_base.grid_floor``: no k_x = 0 solve needed); at
+    least 48."""
     if is_couette(state):
         return max(grid_floor(state), 48)
-    return max(minimum_N(band.beta or (band.beta_range[0] if band.beta_range else 1)), 48)
+    b = banding(state) if band is None else band
+    return max(minimum_N(b.beta or (b.beta_range[0] if b.beta_range else 1)), 48)
 
 
 def row_N(state, kx_max: float) -> int:
     """Grid for k_x up to ``kx_max``: the banding β at k_x = 0 (the Couette
     state's degree + 2) and twice the critical layer at ``kx_max``; even."""
-    n = max(_base_N(state, banding(state)), 2 * critical_layer_N(state, kx_max))
+    n = max(_base_N(state), 2 * critical_layer_N(state, kx_max))
     return int(n + n % 2)
 
 
@@ -60,7 +63,7 @@ def point_N(state, kx_values, band=None) -> np.ndarray:
     solve at every point costs N³, and one grid for the whole row spent most
     of a wide channel's time on points that did not need it.  ``band``: the
     state's ``dominant`` result, when the caller has it."""
-    base = _base_N(state, banding(state) if band is None else band)
+    base = _base_N(state, band)
     kx = np.asarray(kx_values, dtype=float)
     n = np.maximum(base, [2 * critical_layer_N(state, k) for k in kx])
     return (16 * np.ceil(n / 16)).astype(int)
@@ -83,7 +86,8 @@ def growth_row(state, kx_values, N: int | None = None, method: str = "ultraspher
                          f"be truncated; use N >= {grid_floor(state)}")
     zero = kx == 0
     couette = is_couette(state)
-    band = banding(state, method) if N is None or np.any(zero) or couette else None     # once per row
+    # the k_x = 0 result once per row, where it is needed: the entries at k_x = 0, or the USF's β for the grids
+    band = banding(state, method) if np.any(zero) or (N is None and not couette) else None
     grid = point_N(state, kx, band) if N is None else np.full(kx.size, int(N))
     grid[zero] = int(band.N) if couette else 0
     w = np.full(kx.size, np.nan + 0j)

@@ -15,7 +15,7 @@ import numpy as np
 
 from ..solvers.eig import dense_eigvals, nearest_eig, sparse_eigs
 from ..solvers.solve import critical_layer_N, family, minimum_N, rate_scale
-from .streamwise_base import band_line, banding, continuum_band, grid_floor, off_continuum
+from .streamwise_base import band_line, banding_beta, continuum_band, grid_floor, off_continuum
 
 RESOLVED = 1e-8     # drift between N and N_check accepted along a k_x sweep
 SCREEN_MIN = 32     # the smallest screen grid
@@ -134,7 +134,7 @@ def track(state, kx_values, N: int, method: str = "ultraspherical", dense_every:
     follow = max(1, int(follow))
     N2 = N + max(8, N // 2)
     fams = (family(method, state, N, streamwise=True), family(method, state, N2, streamwise=True))
-    beta = (band if band is not None else banding(state, method)).beta
+    beta = banding_beta(state, band)
     out = np.full(kx_values.size, np.nan + 0j)
     ok = np.zeros(kx_values.size, dtype=bool)
     scale = rate_scale(state)
