@@ -82,7 +82,7 @@ class CouetteProblem:
         self.spanwise_wall = spanwise_wall
         # the coefficients Newton solves for (``_Step``): with one model on both walls the symmetric
         # states' (even Chebyshev degrees of φ and T, odd ones of u); with a model per wall all of them
-        self.symmetric = np.concatenate([self.slices[f].start + np.arange(n)[np.arange(n) % 2 == (f == "u")]
+        self.solved = np.concatenate([self.slices[f].start + np.arange(n)[np.arange(n) % 2 == (f == "u")]
                                          for f, n in self.sizes.items()]) if walls.symmetric else np.arange(self.size)
         # the trial functions' y-derivatives at the interior nodes, for the Jacobian
         xi = 2.0 * self.yf[self.idx]
@@ -208,18 +208,19 @@ def _slip_scale(problem, wall, wq):
 
 
 class _Step:
-    """The Newton matrix restricted to the symmetric states, factorized once
-    (QR of the row-equilibrated columns): when the walls are alike and move at
-    ±1/2 the state is symmetric (φ, T even, u odd in y) and every step is
-    restricted to those coefficients (with a model per wall there is no
-    symmetry, and every coefficient is solved for).  This removes the antisymmetric kernel
+    """The Newton matrix restricted to the coefficients solved for
+    (``CouetteProblem.solved``), factorized once (QR of the row-equilibrated
+    columns): when the walls are alike and move at ±1/2 the state is
+    symmetric (φ, T even, u odd in y) and every step is restricted to those
+    coefficients (with a model per wall there is no symmetry, and every
+    coefficient is solved for).  This removes the antisymmetric kernel
     the steady Jacobian has wherever an antisymmetric stationary mode is
     neutral (a symmetry-breaking pitchfork of the Couette family), where the
     full matrix is singular; the restricted system is consistent, so its
     least-squares solution is exact."""
 
     def __init__(self, problem, J):
-        self.cols, self.size = problem.symmetric, problem.size
+        self.cols, self.size = problem.solved, problem.size
         self.scale = np.maximum(np.max(np.abs(J), axis=1), 1e-300)
         self.Q, self.R = sl.qr(J[:, self.cols] / self.scale[:, None], mode="economic", check_finite=False)
         diag = np.abs(np.diag(self.R))
@@ -235,10 +236,10 @@ class _Step:
 
 
 def _newton(problem, z, lam, maxiter=25):
-    """Newton's method on the symmetric states (``_Step``), keeping a
+    """Newton's method on the coefficients ``_Step`` solves for, keeping a
     factorized Jacobian while the residual falls at least tenfold per step (a
     fresh one otherwise).  Returns (z, converged, why, the last step matrix)."""
-    z = np.where(np.isin(np.arange(problem.size), problem.symmetric), z, 0.0)
+    z = np.where(np.isin(np.arange(problem.size), problem.solved), z, 0.0)
     bad = problem.violation(z)
     if bad:
         return z, False, f"the first guess: {bad}", None
