@@ -24,7 +24,7 @@ import numpy as np
 
 from ..analysis.couette import CouetteError, energy_budget
 from ..analysis.wall_stability import DRIFT_TOL, balanced_restitution, growth_map, leading_mode, resolved_couette
-from ..physics.walls import idealized, johnson_jackson, wall_pair
+from ..physics.walls import johnson_jackson, wall_pair
 from .outputs import save_figure, write_csv
 from .plot_common import LABEL, at, plt_, status_columns
 
@@ -49,9 +49,10 @@ def walls_of(spec: dict, specularity=None, e_w=None):
 
 
 def _one_wall(w: dict):
-    if w["kind"] == "idealized":
-        return idealized("flux")
-    return johnson_jackson(w["specularity"], w["e_w"], variable_specularity=w["variable_specularity"], mu_w=w["mu_w"])
+    """One wall of a pair from its task spec (``WallSpec.wall_spec``); an idealized wall in a pair has
+    zero heat flux."""
+    from .schema_base import WallSpec
+    return WallSpec.model_validate(w).build("flux")
 
 
 def couette_of(spec: dict, phi, e, H, specularity=None, e_w=None):
