@@ -179,14 +179,13 @@ def streamwise_growth_map(kx, other: str, values, fixed: dict, model=None, effec
 def _couette_row(p, walls, model, effects, prev, base_N):
     """(the resolved Couette state of a map row, why there is none)."""
     from .couette import CouetteError
-    from .wall_stability import resolved_couette
+    from .wall_stability import resolved_couette, unresolved_reason
     try:
         state = resolved_couette(p["phi"], p["e"], p["H"], walls, model, effects, N=base_N, start=prev)
     except CouetteError as exc:
         return None, f"no steady state ({str(exc).split(';')[0]})"
-    if not state.resolved:
-        return None, f"the Couette state is not converged (drift {state.drift:.2g} at N = {state.N})"
-    return state, ""
+    why = unresolved_reason(state)
+    return (None, why) if why else (state, "")
 
 
 def streamwise_neutral_curve(kx, fixed: dict, H_range=(2.0, 400.0), n_H: int = 24, model=None, effects=None,

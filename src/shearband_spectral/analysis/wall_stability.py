@@ -63,6 +63,16 @@ def resolved_couette(phi, e, H, walls: Walls, model=None, effects=None, *, N: in
     return prof
 
 
+def unresolved_reason(profile) -> str:
+    """Why a state from ``resolved_couette`` cannot be used ("" when it is
+    resolved): its drift at every degree tried."""
+    if profile.resolved:
+        return ""
+    return (f"the Couette base state is not converged: drift {profile.drift:.2g} between N and N + 16 "
+            f"(> {DRIFT_TOL:g}) at every N tried ({', '.join(str(n) for n, _ in profile.tried)}); its density "
+            "may cross the kink of chi at phi_f")
+
+
 def crosses_kink(profile) -> bool:
     """Whether the profile's density spans the kink of χ at φ_f (where the
     state is not analytic and its Chebyshev series converges algebraically)."""

@@ -23,7 +23,8 @@ from functools import lru_cache
 import numpy as np
 
 from ..analysis.couette import CouetteError, energy_budget
-from ..analysis.wall_stability import DRIFT_TOL, balanced_restitution, growth_map, leading_mode, resolved_couette
+from ..analysis.wall_stability import (balanced_restitution, growth_map, leading_mode, resolved_couette,
+                                       unresolved_reason)
 from ..physics.walls import johnson_jackson, wall_pair
 from .outputs import save_figure, write_csv
 from .plot_common import LABEL, at, plt_, status_columns
@@ -86,12 +87,7 @@ def base_info(profile) -> dict:
                                                            "tried": [list(t) for t in profile.tried]}}
 
 
-def base_problem(profile) -> str:
-    if profile.resolved:
-        return ""
-    return (f"the Couette base state is not converged: drift {profile.drift:.2g} between N and N + 16 "
-            f"(> {DRIFT_TOL:g}) at every N tried ({', '.join(str(n) for n, _ in profile.tried)}); its density "
-            "may cross the kink of chi at phi_f")
+base_problem = unresolved_reason        # what every result about a Couette state says of an unconverged one
 
 
 def join(*why) -> str:
